@@ -1,0 +1,140 @@
+"""Command line: ``roledrake run`` and ``roledrake config``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+from typing import List, Optional
+
+from roledrake.config import TASKS, ConfigError, dump_scenario, load_scenario
+
+DESCRIPTION = """\
+roledrake: Q-learning role allocation for physical human-robot cooperation
+(Liu et al. 2023), simulated with Drake.
+
+  roledrake run                   30 installations on the arm, results in
+                                  ./roledrake-results
+  roledrake run --task one_dof    the paper's 1-DOF model instead
+  roledrake config > my.yaml      the full default configuration, to edit
+  roledrake run --config my.yaml --set metrics.w1=0.8 --set metrics.w2=0.2
+"""
+
+
+def _add_scenario_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--config", type=Path, metavar="FILE",
+                        help="YAML scenario; omitted keys keep defaults")
+    parser.add_argument("--task", choices=sorted(TASKS),
+                        help="start from this task's defaults (default: arm)")
+    parser.add_argument("--set", dest="overrides", action="append",
+                        default=[], metavar="FIELD=VALUE",
+                        help="override one field, value in YAML "
+                             "(repeatable), e.g. learning.discount=0.8")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="roledrake", description=DESCRIPTION,
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    commands = parser.add_subparsers(dest="command", required=True)
+
+    run = commands.add_parser(
+        "run", help="run an experiment and write its results",
+        description="Runs the scenario's installations on one diagram and "
+                    "writes episodes.csv, last_episode.csv, summary.json, "
+                    "scenario.yaml, learning_curve.png, last_episode.png "
+                    "and recording.html to the output folder.")
+    _add_scenario_arguments(run)
+    run.add_argument("--episodes", type=int,
+                     help="number of installations (overrides episodes)")
+    run.add_argument("--seed", type=int, help="random seed (overrides seed)")
+    run.add_argument("--out", type=Path, default=Path("roledrake-results"),
+                     help="output folder (default: %(default)s)")
+    run.add_argument("--no-record", action="store_true",
+                     help="skip Meshcat and the HTML recording")
+    run.add_argument("--quiet", action="store_true",
+                     help="no per-episode progress lines")
+
+    config = commands.add_parser(
+        "config", help="print the resolved scenario as YAML",
+        description="Prints the scenario that run would use, as YAML.")
+    _add_scenario_arguments(config)
+    return parser
+
+
+def _scenario(args):
+    overrides = list(args.overrides)
+    for field in ("episodes", "seed"):
+        value = getattr(args, field, None)
+        if value is not None:
+            overrides.append(f"{field}={value}")
+    if getattr(args, "no_record", False):
+        overrides.append("visualization.record=false")
+    return load_scenario(args.config, overrides, task=args.task)
+
+
+def _run(args) -> int:
+    scenario = _scenario(args)
+    # Imported here so that `roledrake config` and `--help` stay quick.
+    from roledrake.plots import plot_episode, plot_learning_curve
+    from roledrake.results import learning_summary, write_results
+    from roledrake.runner import EpisodeRunner
+    from roledrake.visualization import save_recording, start_meshcat
+
+    meshcat = start_meshcat() if scenario.visualization.record else None
+    started = time.perf_counter()
+    runner = EpisodeRunner(scenario, meshcat)
+    total = scenario.episodes
+
+    def progress(result):
+        if args.quiet:
+            return
+        print(f"episode {result.episode + 1:3d}/{total}  "
+              f"OES {result.oes:10.1f}  time {result.completion_time:6.2f} s"
+              f"  violations {result.violations}  mean alpha "
+              f"{result.mean_alpha:.2f}  "
+              f"[{time.perf_counter() - started:6.1f} s]", file=sys.stderr,
+              flush=True)
+
+    results = runner.run(progress=progress)
+    files = write_results(args.out, scenario, results)
+    files["learning_curve"] = plot_learning_curve(
+        results, args.out / "learning_curve.png")
+    files["last_episode_plot"] = plot_episode(
+        results[-1], args.out / "last_episode.png")
+    if meshcat is not None:
+        files["recording"] = save_recording(meshcat,
+                                            args.out / "recording.html")
+    summary = learning_summary(results)
+    verdict = "fell" if summary["oes_fell"] else "did not fall"
+    window = summary["window"]
+    print(f"OES {verdict}: mean {summary['oes_first_mean']:.1f} over "
+          f"episodes 1-{window} -> {summary['oes_last_mean']:.1f} over "
+          f"episodes {total - window + 1}-{total} "
+          f"({summary['oes_change_percent']:+.1f} %); "
+          f"{summary['reached']}/{total} reached the target, "
+          f"{summary['violations_total']} boundary violations; "
+          f"wall time {time.perf_counter() - started:.1f} s")
+    for name, path in files.items():
+        print(f"  {name}: {path}")
+    return 0
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        if args.command == "config":
+            sys.stdout.write(dump_scenario(_scenario(args)))
+            return 0
+        return _run(args)
+    except ConfigError as error:
+        print(f"roledrake: error: {error}", file=sys.stderr)
+        return 2
+    except OSError as error:
+        print(f"roledrake: error: {error}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,483 @@
+"""One typed configuration for a roledrake experiment.
+
+A :class:`Scenario` nests one dataclass per part of the system. Every default
+is the paper's value where the paper gives one (Liu et al. 2023, Sec. 4.2) and
+a documented choice otherwise (see ``docs/readings.md``). Scenarios load from
+YAML with :func:`load_scenario`, which is strict: unknown keys, wrong types and
+values out of range are refused, naming the field, before anything is built.
+"""
+
+
+import dataclasses
+import math
+from pathlib import Path
+from typing import List, Optional, Sequence, Union
+
+from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
+
+PAPER_ACTIONS = [0.1, 0.2, 0.4, 0.6, 0.8, 1.0]
+
+
+class ConfigError(ValueError):
+    """A configuration value is invalid; the message names the field."""
+
+
+def _list(*values: float):
+    return dataclasses.field(default_factory=lambda: list(values))
+
+
+@dataclasses.dataclass
+class TaskConfig:
+    """Geometry and limits shared by both installation tasks.
+
+    Points are in the world frame (m). The panel reference point (the paper's
+    laser point) moves from ``start`` through the low-restricted area to the
+    ``entrance`` of the frame opening, then along the opening's axis into the
+    high-restricted area to ``target``. The robot is told none of this; the
+    simulated operator and the metrics are.
+    """
+
+    start: List[float] = _list(0.0)
+    entrance: List[float] = _list(1.2)
+    target: List[float] = _list(1.5)
+    # Half-width (m) of the narrow opening, measured across its axis.
+    opening_half_width: float = 0.03
+    # How far (m) past the target the opening extends before its back stop.
+    overshoot_allowance: float = 0.02
+    # Axis-aligned box (m) of the low-restricted area.
+    low_area_min: List[float] = _list(-0.3)
+    low_area_max: List[float] = _list(1.2)
+    # The installation ends when the reference point is this close (m).
+    target_tolerance: float = 0.01
+    # An episode that has not reached the target by then is cut off (s).
+    time_limit: float = 30.0
+    # Mass of the curtain-wall panel (kg).
+    panel_mass: float = 100.0
+    # Joint-space tracking gains of the inverse-dynamics controller
+    # (1/s^2 and 1/s: they multiply the joint error before the mass matrix).
+    tracking_kp: float = 900.0
+    tracking_kd: float = 60.0
+
+    @property
+    def dim(self) -> int:
+        """Number of translational axes the panel moves along."""
+        return len(self.start)
+
+
+@dataclasses.dataclass
+class OneDofTaskConfig(TaskConfig):
+    """The paper's 1-DOF model (Eq. 1): the panel slides on one axis.
+
+    Positions are arc length along the arm task's path, so the two tasks share
+    distances, speeds and fuzzy ranges.
+    """
+
+
+@dataclasses.dataclass
+class ArmTaskConfig(TaskConfig):
+    """The panel carried by roledrake's 6-DOF arm in a curtain-wall frame."""
+
+    start: List[float] = _list(1.45, -0.95, 1.2)
+    entrance: List[float] = _list(1.45, 0.25, 1.2)
+    target: List[float] = _list(1.75, 0.25, 1.2)
+    low_area_min: List[float] = _list(1.0, -1.4, 0.8)
+    low_area_max: List[float] = _list(1.5, 0.6, 1.6)
+    # Panel thickness, width and height (m): a 1.2 m x 1.8 m unitized panel.
+    panel_size: List[float] = _list(0.08, 1.2, 1.8)
+    arm_model: str = "package://roledrake/roledrake_arm.urdf"
+
+
+@dataclasses.dataclass
+class OperatorConfig:
+    """The simulated operator (see ``docs/operator.md`` for the sources).
+
+    ``variant`` scales the values below: ``nominal`` leaves them as given;
+    ``hesitant``, ``aggressive`` and ``noisy`` apply the factors listed in
+    :data:`roledrake.systems.human.OPERATOR_VARIANTS`.
+    """
+
+    variant: str = "nominal"
+    # Arm stiffness (N/m) while transporting and in the precision phase.
+    stiffness_transport: float = 300.0
+    stiffness_precision: float = 800.0
+    # Arm damping as a fraction of stiffness (s): D = ratio * K.
+    damping_to_stiffness: float = 0.05
+    # Mass of the hand and forearm moving with the panel (kg).
+    hand_mass: float = 1.8
+    # Delay of voluntary corrections: the operator plans on the panel
+    # position as it was this long ago (s).
+    feedback_delay: float = 0.15
+    # Muscle activation time constant (s): force lags the command.
+    muscle_time_constant: float = 0.04
+    # Signal-dependent noise: SD of the force is this fraction of |f| ...
+    noise_coefficient: float = 0.1
+    # ... plus this floor (N).
+    noise_floor: float = 0.3
+    # The operator cannot push harder than this (N).
+    max_force: float = 150.0
+    # Mean speeds (m/s) of the planned transport and insertion movements.
+    transport_speed: float = 0.4
+    insertion_speed: float = 0.1
+    # Endpoint scatter of a planned movement, SD as a fraction of its length.
+    aim_error: float = 0.03
+    # Accepted error (m) before the operator starts the insertion.
+    alignment_tolerance: float = 0.01
+    # Fitts' law for corrective sub-movements: T = a + b log2(2 D / W) (s).
+    fitts_intercept: float = 0.2
+    fitts_slope: float = 0.15
+
+
+@dataclasses.dataclass
+class AdmittanceConfig:
+    """Admittance law of Eq. 7 (see ``docs/readings.md``, decision 1)."""
+
+    # Desired mass (kg), damping (N s/m) and stiffness (N/m) per axis.
+    mass: float = 20.0
+    damping: float = 100.0
+    stiffness: float = 0.0
+    # "force_scaling": M xdd + D xd + K (x - x0) = f_h / alpha_1 (default);
+    # "literal": ... = f_h + (1 - alpha_1) f_r, Eq. 7 as printed.
+    role_law: str = "force_scaling"
+    # Source of f_r in the literal law.
+    literal_robot_force: str = "measured_human_force"
+
+
+@dataclasses.dataclass
+class FuzzyConfig:
+    """Fuzzy state X = {|f_h|, d|f_h|/dt, distance from start, |xdd_d|}.
+
+    Each signal is covered by ``sets_per_signal`` evenly spaced triangular
+    membership functions over its [low, high] range.
+    """
+
+    sets_per_signal: int = 5
+    force_range: List[float] = _list(0.0, 60.0)  # N
+    force_rate_range: List[float] = _list(-200.0, 200.0)  # N/s
+    position_range: List[float] = _list(0.0, 1.5)  # m
+    acceleration_range: List[float] = _list(0.0, 1.5)  # m/s^2
+
+
+@dataclasses.dataclass
+class LearningConfig:
+    """Role allocator (Algorithm 1) at ``period`` (k = period / time_step)."""
+
+    actions: List[float] = dataclasses.field(
+        default_factory=lambda: list(PAPER_ACTIONS))
+    initial_role: float = 0.4
+    learning_rate: float = 0.95
+    discount: float = 0.9
+    period: float = 0.01  # s
+    # "sarsa": bootstrap on a' = pi(s') as Algorithm 1 prints it;
+    # "q_learning": bootstrap on max_a Q(s', a).
+    update_rule: str = "sarsa"
+    # "greedy" (the paper's) or "epsilon_greedy".
+    exploration: str = "greedy"
+    epsilon: float = 0.1
+    # "learn": update Q; "frozen": greedy on a fixed Q; "fixed": fixed_role.
+    mode: str = "learn"
+    fixed_role: float = 0.4
+
+
+@dataclasses.dataclass
+class MetricsConfig:
+    """Weights and normalising scales of OES (Eq. 5) and the reward (Eq. 10).
+
+    Per control tick the cost is w1 |f_h| / force_scale +
+    w2 |jerk| / jerk_scale; scales of 1 give the paper-literal sums.
+    """
+
+    w1: float = 0.5
+    w2: float = 0.5
+    force_scale: float = 10.0  # N
+    jerk_scale: float = 30.0  # m/s^3
+    # Jerk of the "commanded" admittance trajectory (the only signal now).
+    jerk_signal: str = "commanded"
+
+
+@dataclasses.dataclass
+class VisualizationConfig:
+    """Meshcat recording of one episode to self-contained HTML."""
+
+    record: bool = True
+    # Which episode to record (0-based); negative counts from the end.
+    record_episode: int = -1
+    frames_per_second: float = 32.0
+
+
+@dataclasses.dataclass
+class Scenario:
+    """Everything one experiment needs; randomness flows from ``seed``."""
+
+    seed: int = 0
+    episodes: int = 30
+    # Control and plant time step (s); the paper's 1 kHz.
+    time_step: float = 0.001
+    task: Union[ArmTaskConfig, OneDofTaskConfig] = dataclasses.field(
+        default_factory=ArmTaskConfig)
+    operator: OperatorConfig = dataclasses.field(
+        default_factory=OperatorConfig)
+    admittance: AdmittanceConfig = dataclasses.field(
+        default_factory=AdmittanceConfig)
+    fuzzy: FuzzyConfig = dataclasses.field(default_factory=FuzzyConfig)
+    learning: LearningConfig = dataclasses.field(
+        default_factory=LearningConfig)
+    metrics: MetricsConfig = dataclasses.field(default_factory=MetricsConfig)
+    visualization: VisualizationConfig = dataclasses.field(
+        default_factory=VisualizationConfig)
+
+
+TASKS = {"arm": ArmTaskConfig, "one_dof": OneDofTaskConfig}
+
+
+def default_scenario(task: str = "arm") -> Scenario:
+    """The paper's defaults on the named task ("arm" or "one_dof")."""
+    if task not in TASKS:
+        raise ConfigError(f"task: unknown task {task!r}; choose from "
+                          f"{sorted(TASKS)}")
+    return Scenario(task=TASKS[task]())
+
+
+def _override_yaml(key: str, value: str, scenario: Scenario) -> str:
+    """Turns ``a.b=value`` into a YAML document that sets only that key."""
+    parts = key.split(".")
+    if not all(parts):
+        raise ConfigError(f"override {key!r}: empty field name")
+    lines = []
+    for depth, part in enumerate(parts):
+        tag = ""
+        if depth == 0 and part == "task" and len(parts) > 1:
+            tag = f" !{type(scenario.task).__name__}"
+        sep = f":{tag}" if depth < len(parts) - 1 else ":"
+        lines.append("  " * depth + part + sep)
+    lines[-1] += " " + value
+    return "\n".join(lines) + "\n"
+
+
+def _load(data: str, defaults: Scenario, origin: str) -> Scenario:
+    try:
+        return yaml_load_typed(schema=Scenario, data=data, defaults=defaults)
+    except Exception as error:  # yaml_load_typed raises several types.
+        message = str(error).strip().splitlines()[0] if str(error) else repr(
+            error)
+        raise ConfigError(f"{origin}: {message}") from None
+
+
+def load_scenario(path: Optional[Union[str, Path]] = None,
+                  overrides: Sequence[str] = (),
+                  task: Optional[str] = None) -> Scenario:
+    """Loads, overrides and validates a scenario.
+
+    Args:
+        path: YAML file; keys it omits keep their defaults.
+        overrides: ``field.sub=value`` strings applied after the file, the
+            value parsed as YAML (``learning.actions=[0.2, 0.5, 1.0]``).
+        task: start from this task's defaults ("arm" or "one_dof"); a
+            ``task: !OneDofTaskConfig`` tag in the file also selects it.
+
+    Raises:
+        ConfigError: naming the offending field.
+    """
+    scenario = default_scenario(task or "arm")
+    if path is not None:
+        path = Path(path)
+        if not path.is_file():
+            raise ConfigError(f"config file {str(path)!r} does not exist")
+        scenario = _load(path.read_text(), scenario, str(path))
+    for item in overrides:
+        key, sep, value = item.partition("=")
+        if not sep:
+            raise ConfigError(f"override {item!r}: expected field=value")
+        scenario = _load(_override_yaml(key.strip(), value.strip(), scenario),
+                         scenario, f"override {key.strip()}")
+    validate(scenario)
+    return scenario
+
+
+def dump_scenario(scenario: Scenario) -> str:
+    """The scenario as YAML that :func:`load_scenario` reads back."""
+    return yaml_dump_typed(scenario)
+
+
+# ----------------------------------------------------------------------------
+# Validation: every check names the field it refuses.
+
+
+def _require(condition: bool, field: str, message: str) -> None:
+    if not condition:
+        raise ConfigError(f"{field}: {message}")
+
+
+def _finite(value: float, field: str) -> None:
+    _require(isinstance(value, (int, float)) and math.isfinite(value), field,
+             f"must be a finite number (got {value!r})")
+
+
+def _positive(value: float, field: str) -> None:
+    _finite(value, field)
+    _require(value > 0, field, f"must be > 0 (got {value})")
+
+
+def _non_negative(value: float, field: str) -> None:
+    _finite(value, field)
+    _require(value >= 0, field, f"must be >= 0 (got {value})")
+
+
+def _fraction(value: float, field: str) -> None:
+    _finite(value, field)
+    _require(0 <= value <= 1, field, f"must lie in [0, 1] (got {value})")
+
+
+def _choice(value: str, options: Sequence[str], field: str) -> None:
+    _require(value in options, field,
+             f"must be one of {list(options)} (got {value!r})")
+
+
+def _range(values: List[float], field: str) -> None:
+    _require(len(values) == 2, field,
+             f"must be [low, high] (got {values!r})")
+    for index, value in enumerate(values):
+        _finite(value, f"{field}[{index}]")
+    _require(values[0] < values[1], field,
+             f"low must be below high (got {values!r})")
+
+
+def _validate_task(task: TaskConfig) -> None:
+    dim = task.dim
+    _require(dim in (1, 3), "task.start",
+             f"must have 1 (one_dof) or 3 (arm) coordinates (got {dim})")
+    if isinstance(task, OneDofTaskConfig):
+        _require(dim == 1, "task.start", "the one_dof task has 1 coordinate")
+    if isinstance(task, ArmTaskConfig):
+        _require(dim == 3, "task.start", "the arm task has 3 coordinates")
+    for name in ("start", "entrance", "target", "low_area_min",
+                 "low_area_max"):
+        values = getattr(task, name)
+        _require(len(values) == dim, f"task.{name}",
+                 f"must have {dim} coordinates like task.start "
+                 f"(got {len(values)})")
+        for index, value in enumerate(values):
+            _finite(value, f"task.{name}[{index}]")
+    for index, (low, high) in enumerate(zip(task.low_area_min,
+                                            task.low_area_max)):
+        _require(low < high, f"task.low_area_min[{index}]",
+                 "must be below task.low_area_max")
+    for name in ("start", "entrance"):
+        point = getattr(task, name)
+        inside = all(low <= p <= high for p, low, high in zip(
+            point, task.low_area_min, task.low_area_max))
+        _require(inside, f"task.{name}",
+                 "must lie inside the low-restricted area box")
+    length = math.dist(task.entrance, task.target)
+    _require(length > 0, "task.target",
+             "must differ from task.entrance (the opening has a length)")
+    _positive(task.opening_half_width, "task.opening_half_width")
+    _non_negative(task.overshoot_allowance, "task.overshoot_allowance")
+    _positive(task.target_tolerance, "task.target_tolerance")
+    _positive(task.time_limit, "task.time_limit")
+    _positive(task.panel_mass, "task.panel_mass")
+    _positive(task.tracking_kp, "task.tracking_kp")
+    _non_negative(task.tracking_kd, "task.tracking_kd")
+    if isinstance(task, ArmTaskConfig):
+        _require(len(task.panel_size) == 3, "task.panel_size",
+                 "must be [thickness, width, height]")
+        for index, value in enumerate(task.panel_size):
+            _positive(value, f"task.panel_size[{index}]")
+
+
+def _validate_operator(operator: OperatorConfig) -> None:
+    from roledrake.systems.human import OPERATOR_VARIANTS
+    _choice(operator.variant, sorted(OPERATOR_VARIANTS), "operator.variant")
+    for name in ("stiffness_transport", "stiffness_precision", "hand_mass",
+                 "muscle_time_constant", "max_force", "transport_speed",
+                 "insertion_speed", "alignment_tolerance"):
+        _positive(getattr(operator, name), f"operator.{name}")
+    for name in ("damping_to_stiffness", "feedback_delay",
+                 "noise_coefficient", "noise_floor", "aim_error",
+                 "fitts_intercept", "fitts_slope"):
+        _non_negative(getattr(operator, name), f"operator.{name}")
+
+
+def validate(scenario: Scenario) -> None:
+    """Checks every field for type, range and consistency.
+
+    Raises:
+        ConfigError: naming the first offending field.
+    """
+    _require(isinstance(scenario.seed, int) and scenario.seed >= 0, "seed",
+             f"must be a non-negative integer (got {scenario.seed!r})")
+    _require(isinstance(scenario.episodes, int) and scenario.episodes >= 1,
+             "episodes", f"must be an integer >= 1 (got {scenario.episodes!r})")
+    _positive(scenario.time_step, "time_step")
+    _require(scenario.time_step <= 0.01, "time_step",
+             f"must be at most 0.01 s (got {scenario.time_step})")
+    _validate_task(scenario.task)
+    _validate_operator(scenario.operator)
+
+    admittance = scenario.admittance
+    _positive(admittance.mass, "admittance.mass")
+    _positive(admittance.damping, "admittance.damping")
+    _non_negative(admittance.stiffness, "admittance.stiffness")
+    _choice(admittance.role_law, ["force_scaling", "literal"],
+            "admittance.role_law")
+    _choice(admittance.literal_robot_force, ["measured_human_force"],
+            "admittance.literal_robot_force")
+
+    fuzzy = scenario.fuzzy
+    _require(isinstance(fuzzy.sets_per_signal, int)
+             and fuzzy.sets_per_signal >= 2, "fuzzy.sets_per_signal",
+             f"must be an integer >= 2 (got {fuzzy.sets_per_signal!r})")
+    for name in ("force_range", "force_rate_range", "position_range",
+                 "acceleration_range"):
+        _range(getattr(fuzzy, name), f"fuzzy.{name}")
+
+    learning = scenario.learning
+    _require(len(learning.actions) >= 1, "learning.actions",
+             "must list at least one role value")
+    for index, action in enumerate(learning.actions):
+        _finite(action, f"learning.actions[{index}]")
+        _require(0 < action <= 1, f"learning.actions[{index}]",
+                 f"a role alpha_1 must lie in (0, 1] (got {action})")
+    _require(len(set(learning.actions)) == len(learning.actions),
+             "learning.actions", "must not repeat a value")
+    _require(learning.initial_role in learning.actions,
+             "learning.initial_role",
+             f"must be one of learning.actions (got {learning.initial_role})")
+    _fraction(learning.learning_rate, "learning.learning_rate")
+    _require(learning.learning_rate > 0, "learning.learning_rate",
+             "must be > 0")
+    _fraction(learning.discount, "learning.discount")
+    _positive(learning.period, "learning.period")
+    ratio = learning.period / scenario.time_step
+    _require(abs(ratio - round(ratio)) < 1e-9 and round(ratio) >= 1,
+             "learning.period",
+             f"must be a whole multiple of time_step ({scenario.time_step} s;"
+             f" got {learning.period} s)")
+    _require(learning.period < scenario.task.time_limit, "learning.period",
+             "must be shorter than task.time_limit")
+    _choice(learning.update_rule, ["sarsa", "q_learning"],
+            "learning.update_rule")
+    _choice(learning.exploration, ["greedy", "epsilon_greedy"],
+            "learning.exploration")
+    _fraction(learning.epsilon, "learning.epsilon")
+    _choice(learning.mode, ["learn", "frozen", "fixed"], "learning.mode")
+    _finite(learning.fixed_role, "learning.fixed_role")
+    _require(0 < learning.fixed_role <= 1, "learning.fixed_role",
+             f"must lie in (0, 1] (got {learning.fixed_role})")
+
+    metrics = scenario.metrics
+    _fraction(metrics.w1, "metrics.w1")
+    _fraction(metrics.w2, "metrics.w2")
+    _require(abs(metrics.w1 + metrics.w2 - 1) < 1e-9, "metrics.w1",
+             f"metrics.w1 + metrics.w2 must equal 1 (got {metrics.w1} + "
+             f"{metrics.w2})")
+    _positive(metrics.force_scale, "metrics.force_scale")
+    _positive(metrics.jerk_scale, "metrics.jerk_scale")
+    _choice(metrics.jerk_signal, ["commanded"], "metrics.jerk_signal")
+
+    visualization = scenario.visualization
+    _require(-scenario.episodes <= visualization.record_episode
+             < scenario.episodes, "visualization.record_episode",
+             f"must index one of the {scenario.episodes} episodes "
+             f"(got {visualization.record_episode})")
+    _positive(visualization.frames_per_second,
+              "visualization.frames_per_second")

@@ -1,0 +1,184 @@
+"""Assembly of the role-allocation loop into one Drake Diagram.
+
+The builder helpers follow the Drake idiom ``add_x(builder, ...) -> System``:
+each adds one roledrake system, names it and wires it to what it needs, so a
+user can take the pieces they want into their own diagram.
+:func:`make_diagram` assembles the whole loop of DESIGN.md for a scenario::
+
+    HumanForceModel --f_h--> AdmittanceController --x_d--> station (arm)
+          ^                       ^ alpha_1                    |
+          |      QLearningRoleAllocator <-- FuzzyStateEncoder <-+
+          +------ CooperationMetrics (THF, TJerk, OES, reward) -+
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Dict, Optional
+
+import numpy as np
+from pydrake.common import RandomDistribution
+from pydrake.geometry import Meshcat
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import (LogVectorOutput, RandomSource,
+                                        VectorLogSink)
+
+from roledrake.config import Scenario
+from roledrake.station import Station, add_station
+from roledrake.systems import (AdmittanceController, CooperationFeatures,
+                               CooperationMetrics, FuzzyStateEncoder,
+                               HumanForceModel, QLearningRoleAllocator)
+from roledrake.task import TaskGeometry
+
+# Period (s) of the time series kept for plots and results.
+LOG_PERIOD = 0.01
+
+
+@dataclasses.dataclass
+class CooperationDiagram:
+    """The built diagram and handles to its parts."""
+
+    diagram: Diagram
+    scenario: Scenario
+    geometry: TaskGeometry
+    station: Station
+    human: HumanForceModel
+    admittance: AdmittanceController
+    features: CooperationFeatures
+    encoder: FuzzyStateEncoder
+    allocator: QLearningRoleAllocator
+    metrics: CooperationMetrics
+    logs: Dict[str, VectorLogSink]
+    visualizer: Optional[object] = None
+
+
+def add_human(builder: DiagramBuilder, scenario: Scenario,
+              station: Station, geometry: TaskGeometry) -> HumanForceModel:
+    """Adds the simulated operator, its noise source, and applies its force
+    to the panel."""
+    axes = np.eye(3)[:, :station.dim]
+    human = builder.AddNamedSystem("human", HumanForceModel(
+        scenario.operator, geometry, scenario.time_step,
+        panel_body_index=station.panel_body.index(), p_BP=station.p_BP,
+        force_axes=axes))
+    noise = builder.AddNamedSystem("human_noise", RandomSource(
+        RandomDistribution.kGaussian, 2 * station.dim, scenario.time_step))
+    builder.Connect(noise.get_output_port(), human.GetInputPort("noise"))
+    builder.Connect(station.panel_state_output,
+                    human.GetInputPort("panel_state"))
+    builder.Connect(human.GetOutputPort("spatial_force"),
+                    station.applied_force_input)
+    return human
+
+
+def add_admittance(builder: DiagramBuilder, scenario: Scenario,
+                   station: Station, f_h_port) -> AdmittanceController:
+    """Adds the admittance controller driven by ``f_h_port`` and makes the
+    station track its desired motion."""
+    admittance = builder.AddNamedSystem("admittance", AdmittanceController(
+        scenario.admittance, scenario.task.start, scenario.time_step))
+    builder.Connect(f_h_port, admittance.GetInputPort("f_h"))
+    if scenario.admittance.role_law == "literal":
+        # The named source of f_r: the sensed human force itself.
+        builder.Connect(f_h_port, admittance.GetInputPort("f_r"))
+    builder.Connect(admittance.GetOutputPort("desired_motion"),
+                    station.desired_motion_input)
+    return admittance
+
+
+def add_role_allocator(builder: DiagramBuilder, scenario: Scenario,
+                       station: Station, f_h_port, acceleration_port,
+                       cost_port):
+    """Adds features, fuzzy encoder and Q-learning allocator.
+
+    Returns:
+        (features, encoder, allocator); connect ``allocator`` output
+        ``alpha`` to the admittance controller.
+    """
+    period = scenario.learning.period
+    features = builder.AddNamedSystem("features", CooperationFeatures(
+        station.dim, scenario.task.start, period))
+    builder.Connect(f_h_port, features.GetInputPort("f_h"))
+    builder.Connect(station.panel_state_output,
+                    features.GetInputPort("panel_state"))
+    builder.Connect(acceleration_port, features.GetInputPort("acceleration"))
+    fuzzy = scenario.fuzzy
+    encoder = builder.AddNamedSystem("fuzzy_encoder", FuzzyStateEncoder(
+        [fuzzy.force_range, fuzzy.force_rate_range, fuzzy.position_range,
+         fuzzy.acceleration_range], fuzzy.sets_per_signal))
+    builder.Connect(features.GetOutputPort("signals"),
+                    encoder.GetInputPort("signals"))
+    allocator = builder.AddNamedSystem("role_allocator",
+                                       QLearningRoleAllocator(
+                                           scenario.learning,
+                                           encoder.num_states))
+    uniform = builder.AddNamedSystem("allocator_noise", RandomSource(
+        RandomDistribution.kUniform, 2, period))
+    builder.Connect(encoder.GetOutputPort("state"),
+                    allocator.GetInputPort("state"))
+    builder.Connect(cost_port, allocator.GetInputPort("cost"))
+    builder.Connect(uniform.get_output_port(),
+                    allocator.GetInputPort("uniform"))
+    return features, encoder, allocator
+
+
+def add_metrics(builder: DiagramBuilder, scenario: Scenario,
+                station: Station, geometry: TaskGeometry, f_h_port,
+                jerk_port) -> CooperationMetrics:
+    """Adds THF/TJerk/OES and boundary-violation bookkeeping."""
+    metrics = builder.AddNamedSystem("metrics", CooperationMetrics(
+        scenario.metrics, geometry, scenario.time_step))
+    builder.Connect(f_h_port, metrics.GetInputPort("f_h"))
+    builder.Connect(jerk_port, metrics.GetInputPort("jerk"))
+    builder.Connect(station.panel_state_output,
+                    metrics.GetInputPort("panel_state"))
+    return metrics
+
+
+def make_diagram(scenario: Scenario,
+                 meshcat: Optional[Meshcat] = None) -> CooperationDiagram:
+    """Builds the whole role-allocation loop for ``scenario``.
+
+    Args:
+        scenario: a validated scenario (:func:`roledrake.load_scenario`).
+        meshcat: if given, the scene, the human force and alpha_1 are drawn
+            there (see :mod:`roledrake.visualization`).
+    """
+    builder = DiagramBuilder()
+    geometry = TaskGeometry(scenario.task)
+    station = add_station(builder, scenario.task, scenario.time_step)
+    human = add_human(builder, scenario, station, geometry)
+    f_h = human.GetOutputPort("f_h")
+    admittance = add_admittance(builder, scenario, station, f_h)
+    metrics = add_metrics(builder, scenario, station, geometry, f_h,
+                          admittance.GetOutputPort("jerk"))
+    features, encoder, allocator = add_role_allocator(
+        builder, scenario, station, f_h,
+        admittance.GetOutputPort("acceleration"),
+        metrics.GetOutputPort("oes"))
+    alpha = allocator.GetOutputPort("alpha")
+    builder.Connect(alpha, admittance.GetInputPort("alpha"))
+
+    logs = {
+        name: LogVectorOutput(port, builder, LOG_PERIOD)
+        for name, port in {
+            "alpha": alpha, "f_h": f_h,
+            "panel_state": station.panel_state_output,
+            "desired_motion": admittance.GetOutputPort("desired_motion"),
+            "jerk": admittance.GetOutputPort("jerk"),
+        }.items()}
+    for name, log in logs.items():
+        log.set_name(f"log_{name}")
+
+    visualizer = None
+    if meshcat is not None:
+        from roledrake.visualization import add_visualization
+        visualizer = add_visualization(builder, scenario, station, geometry,
+                                       meshcat, f_h, alpha)
+    diagram = builder.Build()
+    diagram.set_name("roledrake")
+    return CooperationDiagram(
+        diagram=diagram, scenario=scenario, geometry=geometry,
+        station=station, human=human, admittance=admittance,
+        features=features, encoder=encoder, allocator=allocator,
+        metrics=metrics, logs=logs, visualizer=visualizer)

@@ -1,0 +1,100 @@
+"""Per-episode tables, run summaries and their files."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from pathlib import Path
+from typing import Dict, List, Sequence
+
+import numpy as np
+
+from roledrake.config import Scenario, dump_scenario
+from roledrake.io import atomic_write_text
+from roledrake.runner import EpisodeResult
+
+EPISODE_COLUMNS = ("episode", "thf", "tjerk", "oes", "completion_time",
+                   "reached", "violations", "mean_alpha")
+
+
+def learning_summary(results: Sequence[EpisodeResult],
+                     window: int = 5) -> Dict[str, object]:
+    """Did OES fall from the first ``window`` episodes to the last?
+
+    With fewer than 2 * window episodes the window shrinks to half the run.
+    """
+    oes = np.array([r.oes for r in results])
+    window = max(1, min(window, len(oes) // 2))
+    first, last = float(oes[:window].mean()), float(oes[-window:].mean())
+    times = np.array([r.completion_time for r in results])
+    return {
+        "episodes": len(results),
+        "window": window,
+        "oes_first_mean": first,
+        "oes_last_mean": last,
+        "oes_change_percent": 100.0 * (last - first) / first,
+        "oes_fell": bool(last < first),
+        "reached": int(sum(r.reached for r in results)),
+        "completion_time_first_mean": _nanmean(times[:window]),
+        "completion_time_last_mean": _nanmean(times[-window:]),
+        "violations_total": int(sum(r.violations for r in results)),
+    }
+
+
+def _nanmean(values: np.ndarray) -> float:
+    finite = values[np.isfinite(values)]
+    return float(finite.mean()) if finite.size else math.nan
+
+
+def episodes_csv(results: Sequence[EpisodeResult]) -> str:
+    """One row per episode (episode numbers start at 1)."""
+    stream = io.StringIO()
+    writer = csv.writer(stream)
+    writer.writerow(EPISODE_COLUMNS)
+    for result in results:
+        row = result.summary()
+        row["episode"] += 1
+        row["reached"] = int(row["reached"])
+        writer.writerow([row[name] for name in EPISODE_COLUMNS])
+    return stream.getvalue()
+
+
+def series_csv(result: EpisodeResult) -> str:
+    """The time series of one episode, one row per 10 ms sample."""
+    series = result.series
+    columns: List[str] = ["time", "alpha"]
+    blocks = [series["time"][:, None], series["alpha"][:, None]]
+    for name in ("f_h", "position", "desired_position", "jerk"):
+        values = series[name]
+        columns += [f"{name}_{axis}" for axis in "xyz"[:values.shape[1]]]
+        blocks.append(values)
+    table = np.hstack(blocks)
+    stream = io.StringIO()
+    stream.write(",".join(columns) + "\n")
+    np.savetxt(stream, table, delimiter=",", fmt="%.9g")
+    return stream.getvalue()
+
+
+def write_results(out_dir: Path, scenario: Scenario,
+                  results: Sequence[EpisodeResult]) -> Dict[str, Path]:
+    """Writes episodes.csv, last_episode.csv, summary.json, scenario.yaml.
+
+    Returns:
+        The files written, by name.
+    """
+    out_dir = Path(out_dir)
+    summary = learning_summary(results)
+    files = {
+        "episodes": atomic_write_text(out_dir / "episodes.csv",
+                                      episodes_csv(results)),
+        "last_episode": atomic_write_text(out_dir / "last_episode.csv",
+                                          series_csv(results[-1])),
+        "summary": atomic_write_text(
+            out_dir / "summary.json",
+            json.dumps(summary, indent=2, allow_nan=True) + "\n"),
+        "scenario": atomic_write_text(out_dir / "scenario.yaml",
+                                      dump_scenario(scenario)),
+    }
+    return files

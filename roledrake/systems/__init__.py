@@ -1,0 +1,16 @@
+"""roledrake's LeafSystems, each usable on its own in any Drake diagram."""
+
+from roledrake.systems.admittance import AdmittanceController
+from roledrake.systems.allocator import QLearningRoleAllocator
+from roledrake.systems.fuzzy import CooperationFeatures, FuzzyStateEncoder
+from roledrake.systems.human import HumanForceModel
+from roledrake.systems.metrics import CooperationMetrics
+
+__all__ = [
+    "AdmittanceController",
+    "CooperationFeatures",
+    "CooperationMetrics",
+    "FuzzyStateEncoder",
+    "HumanForceModel",
+    "QLearningRoleAllocator",
+]

@@ -1,0 +1,141 @@
+"""Role allocation by tabular Q-learning (Algorithm 1, decision 4).
+
+Every ``period`` (the paper's 100 Hz, k = 10 control ticks) the allocator
+observes the crisp fuzzy state s' and the reward of Eq. 10, the negative of
+the cost accumulated since its last step, updates Q(s, a) and picks the next
+role alpha_1 = A[a']. The Q-table is Drake state: it survives between
+episodes when the runner carries it over (:meth:`get_q_table` /
+:meth:`set_q_table`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from roledrake.config import LearningConfig
+
+MODES = ("learn", "frozen", "fixed")
+
+# Episode bookkeeping: last state, last action, cost at the last step, the
+# current role, whether a first step has been taken.
+_LAST_STATE, _LAST_ACTION, _LAST_COST, _ROLE, _STARTED = range(5)
+
+
+def choose_action(q_row: np.ndarray, u_explore: float, u_pick: float,
+                  epsilon: float) -> int:
+    """Greedy action with ties broken at random; epsilon-greedy if > 0.
+
+    Args:
+        q_row: Q(s, .) for the state.
+        u_explore, u_pick: two uniform samples in [0, 1).
+        epsilon: probability of a uniformly random action.
+    """
+    if u_explore < epsilon:
+        return min(int(u_pick * q_row.size), q_row.size - 1)
+    best = np.flatnonzero(q_row == q_row.max())
+    return int(best[min(int(u_pick * best.size), best.size - 1)])
+
+
+def td_target(reward: float, discount: float, q_next: np.ndarray,
+              next_action: int, rule: str) -> float:
+    """r + gamma Q(s', a') (SARSA form) or r + gamma max Q(s', .)."""
+    bootstrap = q_next[next_action] if rule == "sarsa" else q_next.max()
+    return reward + discount * bootstrap
+
+
+class QLearningRoleAllocator(LeafSystem):
+    """The human's role alpha_1 chosen by Q-learning over fuzzy states.
+
+    Input ports:
+        state: crisp fuzzy state index (1).
+        cost: the running episode cost (OES so far) (1); the reward of a
+            step is minus its increase since the previous step.
+        uniform: two uniform samples in [0, 1) per step (a RandomSource),
+            for exploration and for breaking ties.
+
+    Output ports:
+        alpha: the human's role alpha_1 (1).
+
+    Args:
+        config: actions, learning rate, discount, rules and mode.
+        num_states: size of the fuzzy state space (625 in the paper).
+    """
+
+    def __init__(self, config: LearningConfig, num_states: int):
+        super().__init__()
+        if config.mode not in MODES:
+            raise ValueError(f"learning.mode: unknown {config.mode!r}")
+        self._actions = np.asarray(config.actions, dtype=float)
+        self._config = config
+        self.num_states = num_states
+        self._initial_action = int(np.flatnonzero(
+            np.isclose(self._actions, config.initial_role))[0])
+        self._epsilon = (config.epsilon
+                         if config.exploration == "epsilon_greedy" else 0.0)
+        initial_role = (config.fixed_role if config.mode == "fixed"
+                        else config.initial_role)
+
+        self._state_in = self.DeclareVectorInputPort("state", 1)
+        self._cost_in = self.DeclareVectorInputPort("cost", 1)
+        self._uniform_in = self.DeclareVectorInputPort("uniform", 2)
+        self._q = self.DeclareDiscreteState(num_states * self._actions.size)
+        self._episode = self.DeclareDiscreteState(
+            np.array([0.0, self._initial_action, 0.0, initial_role, 0.0]))
+        if config.mode != "fixed":
+            self.DeclarePeriodicDiscreteUpdateEvent(config.period, 0.0,
+                                                    self._step)
+        self.DeclareVectorOutputPort(
+            "alpha", 1, self._calc_alpha,
+            prerequisites_of_calc={self.discrete_state_ticket(self._episode)})
+
+    @property
+    def actions(self) -> np.ndarray:
+        """The role values alpha_1 the allocator chooses from."""
+        return self._actions.copy()
+
+    def get_q_table(self, context) -> np.ndarray:
+        """Copy of Q, shape (num_states, num_actions)."""
+        return context.get_discrete_state(self._q).get_value().reshape(
+            self.num_states, self._actions.size).copy()
+
+    def set_q_table(self, context, q_table: np.ndarray) -> None:
+        """Writes Q, shape (num_states, num_actions), into ``context``."""
+        q_table = np.asarray(q_table, dtype=float)
+        expected = (self.num_states, self._actions.size)
+        if q_table.shape != expected:
+            raise ValueError(f"Q-table shape {q_table.shape} != {expected}")
+        context.get_mutable_discrete_state(self._q).SetFromVector(
+            q_table.ravel())
+
+    def _step(self, context, discrete_state):
+        episode = context.get_discrete_state(self._episode).get_value().copy()
+        s_next = int(round(self._state_in.Eval(context)[0]))
+        cost = self._cost_in.Eval(context)[0]
+        if episode[_STARTED] < 0.5:
+            # First step: s0 observed, the initial role a0 already acts.
+            episode[_LAST_STATE], episode[_STARTED] = s_next, 1.0
+            episode[_LAST_COST] = cost
+            discrete_state.set_value(self._episode, episode)
+            return
+        n_actions = self._actions.size
+        q = context.get_discrete_state(self._q).get_value()
+        q_next = q[s_next * n_actions:(s_next + 1) * n_actions]
+        u_explore, u_pick = self._uniform_in.Eval(context)
+        a_next = choose_action(q_next, u_explore, u_pick, self._epsilon)
+        if self._config.mode == "learn":
+            reward = -(cost - episode[_LAST_COST])
+            s, a = int(episode[_LAST_STATE]), int(episode[_LAST_ACTION])
+            target = td_target(reward, self._config.discount, q_next, a_next,
+                               self._config.update_rule)
+            q = q.copy()
+            index = s * n_actions + a
+            q[index] += self._config.learning_rate * (target - q[index])
+            discrete_state.set_value(self._q, q)
+        episode[_LAST_STATE], episode[_LAST_ACTION] = s_next, a_next
+        episode[_LAST_COST], episode[_ROLE] = cost, self._actions[a_next]
+        discrete_state.set_value(self._episode, episode)
+
+    def _calc_alpha(self, context, output: BasicVector):
+        output.SetAtIndex(0, context.get_discrete_state(
+            self._episode).GetAtIndex(_ROLE))

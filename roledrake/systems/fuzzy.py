@@ -1,0 +1,134 @@
+"""Fuzzy state of the role allocator (Sec. 4.2, decision 5).
+
+:class:`CooperationFeatures` forms the paper's X = {f_h, f_h_dot, x, xdd}
+from the robot's own signals, and :class:`FuzzyStateEncoder` covers each
+signal with evenly spaced triangular membership functions and names the
+crisp state: the combination of each signal's strongest set.
+"""
+
+from __future__ import annotations
+
+from typing import Sequence, Tuple
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+FEATURE_NAMES = ("force", "force_rate", "position", "acceleration")
+
+
+def triangular_memberships(value: float, low: float, high: float,
+                           num_sets: int) -> np.ndarray:
+    """Degrees of ``num_sets`` triangles centred evenly on [low, high].
+
+    Neighbouring triangles cross at 0.5 and the degrees sum to 1; values
+    outside the range belong fully to the outermost set.
+    """
+    spacing = (high - low) / (num_sets - 1)
+    position = (min(max(value, low), high) - low) / spacing
+    degrees = np.zeros(num_sets)
+    lower = min(int(np.floor(position)), num_sets - 2)
+    fraction = position - lower
+    degrees[lower] = 1.0 - fraction
+    degrees[lower + 1] = fraction
+    return degrees
+
+
+def crisp_state(strongest: Sequence[int], num_sets: int) -> int:
+    """Index of a combination of sets: signal 0 is the most significant."""
+    index = 0
+    for choice in strongest:
+        index = index * num_sets + int(choice)
+    return index
+
+
+class FuzzyStateEncoder(LeafSystem):
+    """Membership degrees and crisp state index of m signals.
+
+    Input ports:
+        signals: the m signals, in the units of their ranges.
+
+    Output ports:
+        memberships: m * num_sets degrees in [0, 1], signal by signal.
+        state: crisp index in 0 .. num_sets^m - 1 (1), stored as a float.
+
+    Args:
+        ranges: (low, high) of each signal.
+        num_sets: triangular sets per signal (the paper's 5).
+    """
+
+    def __init__(self, ranges: Sequence[Tuple[float, float]],
+                 num_sets: int = 5):
+        super().__init__()
+        self._ranges = [(float(low), float(high)) for low, high in ranges]
+        for low, high in self._ranges:
+            if not low < high:
+                raise ValueError(f"fuzzy range [{low}, {high}] is not ordered")
+        self._num_sets = num_sets
+        m = len(self._ranges)
+        self.num_states = num_sets ** m
+        self._signals = self.DeclareVectorInputPort("signals", m)
+        self.DeclareVectorOutputPort("memberships", m * num_sets,
+                                     self._calc_memberships)
+        self.DeclareVectorOutputPort("state", 1, self._calc_state)
+
+    def memberships(self, signals: np.ndarray) -> np.ndarray:
+        """Degrees of every set of every signal, shape (m, num_sets)."""
+        return np.array([
+            triangular_memberships(value, low, high, self._num_sets)
+            for value, (low, high) in zip(signals, self._ranges)])
+
+    def state_index(self, signals: np.ndarray) -> int:
+        """Crisp state: the strongest set of each signal, combined."""
+        strongest = np.argmax(self.memberships(signals), axis=1)
+        return crisp_state(strongest, self._num_sets)
+
+    def _calc_memberships(self, context, output: BasicVector):
+        output.SetFromVector(
+            self.memberships(self._signals.Eval(context)).ravel())
+
+    def _calc_state(self, context, output: BasicVector):
+        output.SetAtIndex(0, self.state_index(self._signals.Eval(context)))
+
+
+class CooperationFeatures(LeafSystem):
+    """The paper's X from the robot's signals, sampled every ``period``.
+
+    Signals (in this order): |f_h| (N); d|f_h|/dt over the last period
+    (N/s); distance of the panel from where it started (m); |xdd_d| of the
+    commanded motion (m/s^2). On one axis the norms are absolute values.
+
+    Input ports:
+        f_h: human force (n) N.
+        panel_state: [p (n) m, v (n) m/s].
+        acceleration: commanded acceleration (n) m/s^2.
+
+    Output ports:
+        signals: the four signals (4).
+    """
+
+    def __init__(self, dim: int, start, period: float):
+        super().__init__()
+        self._start = np.asarray(start, dtype=float)
+        self._dim = dim
+        self._period = period
+        self._f_h = self.DeclareVectorInputPort("f_h", dim)
+        self._panel = self.DeclareVectorInputPort("panel_state", 2 * dim)
+        self._acceleration = self.DeclareVectorInputPort("acceleration", dim)
+        # |f_h| at the previous sample (N).
+        self._last_force = self.DeclareDiscreteState(1)
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        self.DeclareVectorOutputPort("signals", len(FEATURE_NAMES),
+                                     self._calc_signals)
+
+    def _update(self, context, discrete_state):
+        discrete_state.set_value(
+            self._last_force, [np.linalg.norm(self._f_h.Eval(context))])
+
+    def _calc_signals(self, context, output: BasicVector):
+        force = np.linalg.norm(self._f_h.Eval(context))
+        last = context.get_discrete_state(self._last_force).GetAtIndex(0)
+        position = self._panel.Eval(context)[:self._dim]
+        output.SetFromVector([
+            force, (force - last) / self._period,
+            np.linalg.norm(position - self._start),
+            np.linalg.norm(self._acceleration.Eval(context))])

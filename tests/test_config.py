@@ -1,0 +1,78 @@
+import subprocess
+import sys
+
+import pytest
+
+from roledrake.config import (ArmTaskConfig, ConfigError, OneDofTaskConfig,
+                              dump_scenario, load_scenario)
+
+
+def test_defaults_are_the_papers():
+    scenario = load_scenario()
+    assert isinstance(scenario.task, ArmTaskConfig)
+    assert scenario.learning.actions == [0.1, 0.2, 0.4, 0.6, 0.8, 1.0]
+    assert scenario.learning.initial_role == 0.4
+    assert scenario.learning.learning_rate == 0.95
+    assert scenario.learning.discount == 0.9
+    assert scenario.learning.period / scenario.time_step == pytest.approx(10)
+    assert scenario.episodes == 30
+    assert scenario.fuzzy.sets_per_signal == 5
+
+
+def test_yaml_file_and_overrides(tmp_path):
+    path = tmp_path / "s.yaml"
+    path.write_text("task: !OneDofTaskConfig\n  time_limit: 12.0\n"
+                    "learning:\n  discount: 0.5\n")
+    scenario = load_scenario(path, ["task.target_tolerance=0.02",
+                                    "learning.actions=[0.2, 1.0]",
+                                    "learning.initial_role=0.2"])
+    assert isinstance(scenario.task, OneDofTaskConfig)
+    assert scenario.task.time_limit == 12.0
+    assert scenario.task.target_tolerance == 0.02
+    assert scenario.learning.discount == 0.5
+    assert scenario.learning.actions == [0.2, 1.0]
+
+
+def test_dump_round_trips(tmp_path):
+    scenario = load_scenario(task="one_dof", overrides=["seed=7"])
+    path = tmp_path / "dump.yaml"
+    path.write_text(dump_scenario(scenario))
+    assert load_scenario(path) == scenario
+
+
+@pytest.mark.parametrize("override, field", [
+    ("metrics.w1=0.7", "metrics.w1"),                       # w1 + w2 != 1
+    ("learning.actions=[0.0, 0.5]", "learning.actions[0]"),  # an action of 0
+    ("admittance.mass=-2.0", "admittance.mass"),             # negative mass
+    ("task.panel_mass=-5.0", "task.panel_mass"),
+    ("learning.nonsense=1", "nonsense"),                     # unknown key
+    ("learning.period=0.0105", "learning.period"),           # not k ticks
+    ("fuzzy.force_range=[60.0, 0.0]", "fuzzy.force_range"),  # unordered
+    ("learning.initial_role=0.3", "learning.initial_role"),
+    ("learning.mode=sometimes", "learning.mode"),
+    ("episodes=0", "episodes"),
+    ("task.start=[1.0, 2.0]", "task.start"),
+    ("operator.feedback_delay=-0.1", "operator.feedback_delay"),
+])
+def test_bad_values_are_refused_naming_the_field(override, field):
+    with pytest.raises(ConfigError, match=field.replace("[", r"\[")):
+        load_scenario(overrides=[override])
+
+
+def test_unknown_key_in_a_file(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text("admittance:\n  mas: 3.0\n")
+    with pytest.raises(ConfigError, match="mas"):
+        load_scenario(path)
+
+
+def test_cli_prints_one_line_and_no_traceback(tmp_path):
+    result = subprocess.run(
+        [sys.executable, "-m", "roledrake.cli", "run", "--set",
+         "metrics.w2=0.9", "--out", str(tmp_path / "out")],
+        capture_output=True, text=True)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and "metrics.w1" in lines[0]
+    assert "Traceback" not in result.stderr
+    assert not (tmp_path / "out").exists()   # refused before anything ran

@@ -1,0 +1,55 @@
+import numpy as np
+import pytest
+
+from roledrake.config import FuzzyConfig
+from roledrake.systems import FuzzyStateEncoder
+from roledrake.systems.fuzzy import crisp_state, triangular_memberships
+
+
+@pytest.mark.parametrize("value, expected", [
+    (20.0, [0, 2 / 3, 1 / 3, 0, 0]),   # between the sets at 15 and 30 N
+    (45.0, [0, 0, 0, 1, 0]),           # exactly on the fourth centre
+    (-5.0, [1, 0, 0, 0, 0]),           # below the range: first set
+    (75.0, [0, 0, 0, 0, 1]),           # above the range: last set
+    (7.5, [0.5, 0.5, 0, 0, 0]),        # where two sets cross
+])
+def test_membership_degrees_by_hand(value, expected):
+    degrees = triangular_memberships(value, 0.0, 60.0, 5)
+    np.testing.assert_allclose(degrees, expected, atol=1e-12)
+    assert degrees.sum() == pytest.approx(1.0)
+
+
+def test_crisp_index_is_base_n_number():
+    assert crisp_state([0, 0, 0, 0], 5) == 0
+    assert crisp_state([4, 4, 4, 4], 5) == 624
+    assert crisp_state([1, 2, 2, 4], 5) == 1 * 125 + 2 * 25 + 2 * 5 + 4
+
+
+def _encoder():
+    fuzzy = FuzzyConfig()
+    return FuzzyStateEncoder([fuzzy.force_range, fuzzy.force_rate_range,
+                              fuzzy.position_range, fuzzy.acceleration_range],
+                             fuzzy.sets_per_signal)
+
+
+def test_encoder_ports_at_a_chosen_point():
+    encoder = _encoder()
+    assert encoder.num_states == 625
+    context = encoder.CreateDefaultContext()
+    # |f| 20 N -> set 1; rate 0 N/s -> set 2 (centres -200..200 step 100);
+    # 0.8 m -> set 2 (centres 0, .375, .75, 1.125, 1.5); 1.5 m/s^2 -> set 4.
+    encoder.GetInputPort("signals").FixValue(context, [20.0, 0.0, 0.8, 1.5])
+    state = encoder.GetOutputPort("state").Eval(context)[0]
+    assert state == 1 * 125 + 2 * 25 + 2 * 5 + 4
+    degrees = encoder.GetOutputPort("memberships").Eval(context).reshape(4, 5)
+    np.testing.assert_allclose(degrees[0], [0, 2 / 3, 1 / 3, 0, 0])
+    np.testing.assert_allclose(degrees[1], [0, 0, 1, 0, 0])
+    np.testing.assert_allclose(degrees[2],
+                               [0, 0, (1.125 - 0.8) / 0.375,
+                                (0.8 - 0.75) / 0.375, 0])
+    np.testing.assert_allclose(degrees[3], [0, 0, 0, 0, 1])
+
+
+def test_encoder_refuses_unordered_range():
+    with pytest.raises(ValueError, match="not ordered"):
+        FuzzyStateEncoder([(1.0, 0.0)], 5)

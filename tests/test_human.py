@@ -1,0 +1,95 @@
+import dataclasses
+
+import numpy as np
+import pytest
+
+from roledrake.config import OneDofTaskConfig, OperatorConfig
+from roledrake.systems import HumanForceModel
+from roledrake.systems.human import (OPERATOR_VARIANTS, minimum_jerk,
+                                     resolve_variant)
+from roledrake.task import TaskGeometry
+
+from conftest import step_discrete
+
+
+def test_minimum_jerk_profile():
+    p_a, p_b = np.array([0.0]), np.array([1.2])
+    p, v = minimum_jerk(p_a, p_b, 1.5, 3.0)
+    assert p[0] == pytest.approx(0.6)
+    assert v[0] == pytest.approx(1.875 * 1.2 / 3.0)   # peak = 1.875 x mean
+    p, v = minimum_jerk(p_a, p_b, 4.0, 3.0)
+    assert p[0] == pytest.approx(1.2) and v[0] == 0.0
+
+
+def test_variants_scale_the_nominal_operator():
+    hesitant = resolve_variant(OperatorConfig(variant="hesitant"))
+    factors = OPERATOR_VARIANTS["hesitant"]
+    assert hesitant.transport_speed == pytest.approx(
+        OperatorConfig().transport_speed * factors["transport_speed"])
+    assert resolve_variant(OperatorConfig()) == OperatorConfig()
+
+
+def _human(**changes):
+    operator = dataclasses.replace(OperatorConfig(), **changes)
+    geometry = TaskGeometry(OneDofTaskConfig())
+    human = HumanForceModel(operator, geometry, 0.001)
+    return human, human.CreateDefaultContext(), geometry
+
+
+def _fix(human, context, position, velocity=0.0, noise=(0.0, 0.0)):
+    human.GetInputPort("panel_state").FixValue(context, [position, velocity])
+    human.GetInputPort("noise").FixValue(context, list(noise))
+
+
+def _force(human, context):
+    return human.GetOutputPort("f_h").Eval(context)[0]
+
+
+def test_pushes_towards_the_entrance_and_lags_the_command():
+    human, context, geometry = _human(noise_floor=0.0)
+    _fix(human, context, geometry.start[0])
+    step_discrete(human, context, times=500)
+    # The panel is held at the start while the plan moves on: at 0.5 s the
+    # minimum-jerk reference is 1.2 (10 s^3 - 15 s^4 + 6 s^5) ahead.
+    s = 0.5 / 3.0
+    reference = 1.2 * (10 * s**3 - 15 * s**4 + 6 * s**5)
+    command = 300.0 * (reference + 0.05 * 1.2 * 30 * s**2 * (1 - s)**2 / 3.0)
+    force = _force(human, context)
+    assert 0.0 < force < command   # first-order muscle lag, no overshoot
+    assert force == pytest.approx(command, rel=0.2)
+
+
+def test_force_saturates():
+    human, context, geometry = _human(noise_floor=0.0, max_force=20.0)
+    _fix(human, context, geometry.start[0] - 1.0)   # far behind the plan
+    step_discrete(human, context, times=1500)
+    assert _force(human, context) == pytest.approx(20.0)
+
+
+def test_signal_dependent_noise_has_the_stated_spread():
+    human, context, geometry = _human(noise_coefficient=0.1, noise_floor=0.0,
+                                      stiffness_transport=100.0)
+    rng = np.random.default_rng(1)
+    # Hold the panel 0.3 m behind a finished plan: command 100 * 0.3 = 30 N
+    # (plus damping of the zero reference velocity).
+    plan = context.get_discrete_state(0).get_value().copy()
+    plan[:2] = geometry.entrance[0]
+    plan[3] = 1e6   # the plan lasts; no replanning during the test
+    context.SetDiscreteState(0, plan)
+    forces = []
+    for _ in range(6000):
+        _fix(human, context, geometry.entrance[0] - 0.3,
+             noise=(rng.standard_normal(), 0.0))
+        step_discrete(human, context)
+        forces.append(_force(human, context))
+    settled = np.array(forces[1000:])
+    assert settled.mean() == pytest.approx(30.0, rel=0.02)
+    assert settled.std() == pytest.approx(3.0, rel=0.15)
+
+
+def test_precision_phase_after_alignment():
+    human, context, geometry = _human(noise_floor=0.0)
+    _fix(human, context, geometry.entrance[0])   # already at the entrance
+    assert human.GetOutputPort("phase").Eval(context)[0] == 0.0
+    step_discrete(human, context, times=3100)    # transport plan has ended
+    assert human.GetOutputPort("phase").Eval(context)[0] == 1.0

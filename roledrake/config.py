@@ -85,6 +85,10 @@ class ArmTaskConfig(TaskConfig):
     # Panel thickness, width and height (m): a 1.2 m x 1.8 m unitized panel.
     panel_size: List[float] = _list(0.08, 1.2, 1.8)
     arm_model: str = "package://roledrake/roledrake_arm.urdf"
+    # Joint targets from "differential" IK (the QP integrator, with joint
+    # velocity limits) or the arm's closed-form "analytic" IK (about twice
+    # as fast per tick, no velocity limits).
+    ik: str = "differential"
 
 
 @dataclasses.dataclass
@@ -382,6 +386,7 @@ def _validate_task(task: TaskConfig) -> None:
                  "must be [thickness, width, height]")
         for index, value in enumerate(task.panel_size):
             _positive(value, f"task.panel_size[{index}]")
+        _choice(task.ik, ["differential", "analytic"], "task.ik")
 
 
 def _validate_operator(operator: OperatorConfig) -> None:

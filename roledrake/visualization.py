@@ -22,7 +22,7 @@ from roledrake.station import Station
 from roledrake.task import TaskGeometry
 
 # Length of the force arrow per newton (m/N).
-ARROW_SCALE = 0.01
+ARROW_SCALE = 0.015
 ROOT = "/roledrake"
 HUMAN_COLOUR = Rgba(0.95, 0.55, 0.1, 1.0)
 ROBOT_COLOUR = Rgba(0.2, 0.45, 0.85, 1.0)
@@ -34,17 +34,29 @@ def start_meshcat() -> Meshcat:
     return Meshcat(MeshcatParams(host="localhost", port=0))
 
 
-def _world_points(station: Station, geometry: TaskGeometry, *points):
-    """Task points as 3-D world points (one axis -> world x)."""
-    if station.dim == 3:
-        return [np.asarray(p, float) for p in points]
-    return [np.array([float(p[0]), 0.0, 1.0]) for p in points]
+def _task_frame(station: Station):
+    """(axes, offset): world point = axes @ task point + offset.
+
+    On the arm task coordinates are world coordinates; the 1-DOF axis is
+    world x at P's start height and lateral position.
+    """
+    axes = np.eye(3)[:, :station.dim]
+    offset = np.zeros(3)
+    if station.dim == 1:
+        offset = station.X_WP_start.translation() * [0.0, 1.0, 1.0]
+    return axes, offset
+
+
+def _world_points(station: Station, *points):
+    """Task points as 3-D world points."""
+    axes, offset = _task_frame(station)
+    return [axes @ np.asarray(p, float) + offset for p in points]
 
 
 def draw_task(meshcat: Meshcat, station: Station,
               geometry: TaskGeometry) -> None:
     """Draws the low-restricted area, the opening, start and target."""
-    low_min, low_max = _world_points(station, geometry, geometry.low_min,
+    low_min, low_max = _world_points(station, geometry.low_min,
                                      geometry.low_max)
     if station.dim == 1:
         low_min, low_max = low_min - [0, 0.4, 0.4], low_max + [0, 0.4, 0.4]
@@ -53,7 +65,7 @@ def draw_task(meshcat: Meshcat, station: Station,
     meshcat.SetTransform(f"{ROOT}/low_area",
                          RigidTransform((low_min + low_max) / 2))
     entrance, target, start = _world_points(
-        station, geometry, geometry.entrance, geometry.target, geometry.start)
+        station, geometry.entrance, geometry.target, geometry.start)
     axis = (target - entrance) / np.linalg.norm(target - entrance)
     length = geometry.corridor_end
     width = 2 * geometry.half_width
@@ -80,16 +92,18 @@ class RoleVisualizer(LeafSystem):
         panel_state: [p (n) m, v (n) m/s].
     """
 
-    def __init__(self, meshcat: Meshcat, dim: int, bar_position,
+    def __init__(self, meshcat: Meshcat, station: Station, bar_position,
                  publish_period: float):
         super().__init__()
         self._meshcat = meshcat
+        dim = station.dim
         self._dim = dim
+        self._axes, self._offset = _task_frame(station)
         self._f_h = self.DeclareVectorInputPort("f_h", dim)
         self._alpha = self.DeclareVectorInputPort("alpha", 1)
         self._panel = self.DeclareVectorInputPort("panel_state", 2 * dim)
         self._recording = False
-        meshcat.SetObject(f"{ROOT}/force/shaft", Cylinder(0.015, 1.0),
+        meshcat.SetObject(f"{ROOT}/force/shaft", Cylinder(0.03, 1.0),
                           HUMAN_COLOUR)
         meshcat.SetTransform(f"{ROOT}/force/shaft",
                              RigidTransform([0, 0, 0.5]))
@@ -108,12 +122,8 @@ class RoleVisualizer(LeafSystem):
 
     def _publish(self, context):
         time = context.get_time() if self._recording else None
-        f = np.zeros(3)
-        f[:self._dim] = self._f_h.Eval(context)
-        p = np.zeros(3)
-        p[:self._dim] = self._panel.Eval(context)[:self._dim]
-        if self._dim == 1:
-            p[2] = 1.0
+        f = self._axes @ self._f_h.Eval(context)
+        p = self._axes @ self._panel.Eval(context)[:self._dim] + self._offset
         magnitude = float(np.linalg.norm(f))
         rotation = (RotationMatrix.MakeFromOneVector(f / magnitude, 2)
                     if magnitude > 1e-6 else RotationMatrix())
@@ -166,18 +176,18 @@ def add_visualization(builder: DiagramBuilder, scenario: Scenario,
         builder, station.scene_graph, meshcat,
         MeshcatVisualizerParams(publish_period=period))
     draw_task(meshcat, station, geometry)
-    bar = _world_points(station, geometry, geometry.target)[0] + [0.3, 1.0,
+    bar = _world_points(station, geometry.target)[0] + [0.3, 1.0,
                                                                   0.4]
     roles = builder.AddNamedSystem("role_visualizer", RoleVisualizer(
-        meshcat, station.dim, bar, period))
+        meshcat, station, bar, period))
     builder.Connect(f_h_port, roles.GetInputPort("f_h"))
     builder.Connect(alpha_port, roles.GetInputPort("alpha"))
     builder.Connect(station.panel_state_output,
                     roles.GetInputPort("panel_state"))
-    start, target = _world_points(station, geometry, geometry.start,
+    start, target = _world_points(station, geometry.start,
                                   geometry.target)
     centre = (start + target) / 2
-    meshcat.SetCameraPose(centre + [-2.5, -3.0, 2.0], centre)
+    meshcat.SetCameraPose(centre + [2.6, -2.6, 1.4], centre)
     return RunVisualizer(meshcat, scene, roles)
 
 

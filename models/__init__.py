@@ -1,0 +1,1 @@
+"""roledrake's model files (package://roledrake/...), shipped as package data."""

@@ -1,0 +1,88 @@
+"""Short learning runs on the 1-DOF model and on the arm."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from roledrake.config import load_scenario
+from roledrake.runner import EpisodeRunner
+
+# The arm's panel follows the admittance command within this (m).
+ARM_TRACKING_TOLERANCE = 0.005
+
+
+def _run(task, episodes, *overrides):
+    scenario = load_scenario(task=task, overrides=[f"episodes={episodes}",
+                                                   *overrides])
+    runner = EpisodeRunner(scenario)
+    return runner, runner.run()
+
+
+def test_one_dof_learning_run_carries_the_q_table():
+    runner, results = _run("one_dof", 3)
+    assert all(r.reached for r in results)
+    assert all(np.isfinite(r.oes) and r.oes > 0 for r in results)
+    assert all(0.1 <= r.mean_alpha <= 1.0 for r in results)
+    runner2 = EpisodeRunner(runner.scenario)
+    runner2.run_episode(0)
+    q_after_one = runner2.q_table.copy()
+    visited = q_after_one != 0
+    assert visited.sum() > 10
+    # A second episode starts from the first one's table and adds to it.
+    runner2.run_episode(1)
+    assert (runner2.q_table != 0).sum() >= visited.sum()
+    kept = visited & (runner2.q_table == q_after_one)
+    assert kept.sum() > 0   # entries not revisited keep their values
+    # The allocator's actions are the paper's roles only.
+    alphas = np.unique(np.concatenate([r.series["alpha"] for r in results]))
+    assert set(np.round(alphas, 6)) <= {0.1, 0.2, 0.4, 0.6, 0.8, 1.0}
+
+
+def test_same_seed_same_results_and_seeds_differ():
+    _, first = _run("one_dof", 2, "seed=3")
+    _, again = _run("one_dof", 2, "seed=3")
+    _, other = _run("one_dof", 2, "seed=4")
+    assert [r.oes for r in first] == [r.oes for r in again]
+    np.testing.assert_array_equal(first[1].series["f_h"],
+                                  again[1].series["f_h"])
+    assert [r.oes for r in first] != [r.oes for r in other]
+
+
+def test_fixed_role_baseline_holds_alpha():
+    _, results = _run("one_dof", 1, "learning.mode=fixed",
+                      "learning.fixed_role=0.8")
+    np.testing.assert_array_equal(results[0].series["alpha"], 0.8)
+
+
+@pytest.mark.slow
+def test_arm_learning_run_tracks_the_admittance_command():
+    runner, results = _run("arm", 2)
+    for result in results:
+        assert result.reached, result.summary()
+        series = result.series
+        error = np.linalg.norm(series["position"] - series["desired_position"],
+                               axis=1)
+        assert error.max() < ARM_TRACKING_TOLERANCE, error.max()
+        start = np.array(runner.scenario.task.start)
+        np.testing.assert_allclose(series["position"][0], start, atol=1e-3)
+    assert (runner.q_table != 0).any()
+
+
+def test_cli_run_writes_results(tmp_path):
+    out = tmp_path / "out"
+    completed = subprocess.run(
+        [sys.executable, "-m", "roledrake.cli", "run", "--task", "one_dof",
+         "--episodes", "2", "--no-record", "--quiet", "--out", str(out)],
+        capture_output=True, text=True, timeout=600)
+    assert completed.returncode == 0, completed.stderr
+    for name in ("episodes.csv", "last_episode.csv", "summary.json",
+                 "scenario.yaml", "learning_curve.png", "last_episode.png"):
+        assert (out / name).stat().st_size > 0, name
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["episodes"] == 2
+    assert "OES" in completed.stdout
+    rows = (out / "episodes.csv").read_text().strip().splitlines()
+    assert len(rows) == 3 and rows[0].startswith("episode,thf,tjerk,oes")

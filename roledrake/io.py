@@ -17,6 +17,8 @@ def atomic_write_bytes(path: Union[str, Path], data: bytes) -> Path:
     handle, temporary = tempfile.mkstemp(dir=path.parent,
                                          prefix=f".{path.name}.")
     try:
+        # mkstemp makes the file private; give it the usual permissions.
+        os.chmod(temporary, 0o666 & ~_umask())
         with os.fdopen(handle, "wb") as stream:
             stream.write(data)
             stream.flush()
@@ -26,6 +28,12 @@ def atomic_write_bytes(path: Union[str, Path], data: bytes) -> Path:
         os.unlink(temporary)
         raise
     return path
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def atomic_write_text(path: Union[str, Path], text: str) -> Path:

@@ -29,6 +29,7 @@ from roledrake.systems import (AdmittanceController, CooperationFeatures,
                                CooperationMetrics, FuzzyStateEncoder,
                                HumanForceModel, QLearningRoleAllocator)
 from roledrake.task import TaskGeometry
+from roledrake.visualization import RunVisualizer, add_visualization
 
 # Period (s) of the time series kept for plots and results.
 LOG_PERIOD = 0.01
@@ -49,7 +50,7 @@ class CooperationDiagram:
     allocator: QLearningRoleAllocator
     metrics: CooperationMetrics
     logs: Dict[str, VectorLogSink]
-    visualizer: Optional[object] = None
+    visualizer: Optional[RunVisualizer] = None
 
 
 def add_human(builder: DiagramBuilder, scenario: Scenario,
@@ -172,7 +173,6 @@ def make_diagram(scenario: Scenario,
 
     visualizer = None
     if meshcat is not None:
-        from roledrake.visualization import add_visualization
         visualizer = add_visualization(builder, scenario, station, geometry,
                                        meshcat, f_h, alpha)
     diagram = builder.Build()

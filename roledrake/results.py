@@ -16,7 +16,7 @@ from roledrake.io import atomic_write_text
 from roledrake.runner import EpisodeResult
 
 EPISODE_COLUMNS = ("episode", "thf", "tjerk", "oes", "completion_time",
-                   "reached", "violations", "mean_alpha")
+                   "reached", "violations", "mean_alpha", "ticks")
 
 
 def learning_summary(results: Sequence[EpisodeResult],

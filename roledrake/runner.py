@@ -27,6 +27,10 @@ from roledrake.systems.metrics import TOTAL_NAMES
 class EpisodeResult:
     """Figures of one installation and its time series (sampled at 100 Hz).
 
+    THF (N) and TJerk (m/s^3) are sums over the episode's ``ticks`` control
+    ticks; OES is Eq. 5 with the scenario's scales; ``completion_time`` (s)
+    is NaN when the target was not reached within the time limit.
+
     ``series`` holds ``time`` (s), ``alpha``, ``f_h`` (N), ``position`` (m),
     ``desired_position`` (m) and ``jerk`` (m/s^3), one row per sample.
     """
@@ -39,6 +43,7 @@ class EpisodeResult:
     reached: bool
     violations: int
     mean_alpha: float
+    ticks: int
     series: Dict[str, np.ndarray] = dataclasses.field(repr=False)
 
     def summary(self) -> Dict[str, float]:
@@ -122,7 +127,8 @@ class EpisodeRunner:
             completion_time=(float(context.get_time()) if reached
                              else float("nan")),
             reached=reached, violations=int(totals["violations"]),
-            mean_alpha=float(np.mean(series["alpha"])), series=series)
+            mean_alpha=float(np.mean(series["alpha"])),
+            ticks=int(totals["ticks"]), series=series)
 
     def _series(self, context) -> Dict[str, np.ndarray]:
         n = self.system.station.dim

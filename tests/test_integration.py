@@ -86,3 +86,16 @@ def test_cli_run_writes_results(tmp_path):
     assert "OES" in completed.stdout
     rows = (out / "episodes.csv").read_text().strip().splitlines()
     assert len(rows) == 3 and rows[0].startswith("episode,thf,tjerk,oes")
+
+
+def test_cli_run_records_html(tmp_path):
+    out = tmp_path / "out"
+    completed = subprocess.run(
+        [sys.executable, "-m", "roledrake.cli", "run", "--task", "one_dof",
+         "--episodes", "1", "--set", "task.time_limit=1.0", "--quiet",
+         "--out", str(out)], capture_output=True, text=True, timeout=600)
+    assert completed.returncode == 0, completed.stderr
+    html = (out / "recording.html").read_text()
+    assert html.startswith("<!DOCTYPE html>") or "<html" in html[:200]
+    assert "MeshCat.Viewer" in html
+    assert len(html) > 1_000_000    # the viewer, the scene and the animation

@@ -116,6 +116,12 @@ def _run(args) -> int:
           f"{summary['reached']}/{total} reached the target, "
           f"{summary['violations_total']} boundary violations; "
           f"wall time {time.perf_counter() - started:.1f} s")
+    print("  first -> last episodes: " + ", ".join(
+        f"{label} {summary[f'{name}_first_mean']:{fmt}} -> "
+        f"{summary[f'{name}_last_mean']:{fmt}}" for name, label, fmt in (
+            ("thf", "THF (N)", ".0f"), ("tjerk", "TJerk (m/s^3)", ".0f"),
+            ("completion_time", "time (s)", ".2f"),
+            ("mean_alpha", "mean alpha", ".2f"))))
     for name, path in files.items():
         print(f"  {name}: {path}")
     return 0

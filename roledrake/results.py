@@ -23,24 +23,22 @@ def learning_summary(results: Sequence[EpisodeResult],
                      window: int = 5) -> Dict[str, object]:
     """Did OES fall from the first ``window`` episodes to the last?
 
-    With fewer than 2 * window episodes the window shrinks to half the run.
+    Gives the mean OES, THF, TJerk, completion time (reached episodes only)
+    and mean alpha_1 over the first and the last ``window`` episodes; with
+    fewer than 2 * window episodes the window shrinks to half the run.
     """
-    oes = np.array([r.oes for r in results])
-    window = max(1, min(window, len(oes) // 2))
-    first, last = float(oes[:window].mean()), float(oes[-window:].mean())
-    times = np.array([r.completion_time for r in results])
-    return {
-        "episodes": len(results),
-        "window": window,
-        "oes_first_mean": first,
-        "oes_last_mean": last,
-        "oes_change_percent": 100.0 * (last - first) / first,
-        "oes_fell": bool(last < first),
-        "reached": int(sum(r.reached for r in results)),
-        "completion_time_first_mean": _nanmean(times[:window]),
-        "completion_time_last_mean": _nanmean(times[-window:]),
-        "violations_total": int(sum(r.violations for r in results)),
-    }
+    window = max(1, min(window, len(results) // 2))
+    summary: Dict[str, object] = {"episodes": len(results), "window": window}
+    for name in ("oes", "thf", "tjerk", "completion_time", "mean_alpha"):
+        values = np.array([getattr(r, name) for r in results], dtype=float)
+        summary[f"{name}_first_mean"] = _nanmean(values[:window])
+        summary[f"{name}_last_mean"] = _nanmean(values[-window:])
+    first, last = summary["oes_first_mean"], summary["oes_last_mean"]
+    summary["oes_change_percent"] = 100.0 * (last - first) / first
+    summary["oes_fell"] = bool(last < first)
+    summary["reached"] = int(sum(r.reached for r in results))
+    summary["violations_total"] = int(sum(r.violations for r in results))
+    return summary
 
 
 def _nanmean(values: np.ndarray) -> float:

@@ -2,8 +2,10 @@ import numpy as np
 import pytest
 
 from roledrake.config import FuzzyConfig
-from roledrake.systems import FuzzyStateEncoder
+from roledrake.systems import CooperationFeatures, FuzzyStateEncoder
 from roledrake.systems.fuzzy import crisp_state, triangular_memberships
+
+from conftest import step_discrete
 
 
 @pytest.mark.parametrize("value, expected", [
@@ -53,3 +55,21 @@ def test_encoder_ports_at_a_chosen_point():
 def test_encoder_refuses_unordered_range():
     with pytest.raises(ValueError, match="not ordered"):
         FuzzyStateEncoder([(1.0, 0.0)], 5)
+
+
+def test_features_are_the_papers_signals_from_robot_measurements():
+    features = CooperationFeatures(3, [1.0, 0.0, 0.0], period=0.01)
+    context = features.CreateDefaultContext()
+
+    def fix(f_h, position, acceleration):
+        features.GetInputPort("f_h").FixValue(context, f_h)
+        features.GetInputPort("panel_state").FixValue(
+            context, np.concatenate([position, np.zeros(3)]))
+        features.GetInputPort("acceleration").FixValue(context, acceleration)
+
+    fix([3.0, 4.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+    step_discrete(features, context)             # samples |f_h| = 5 N
+    fix([0.0, 6.0, 8.0], [1.3, 0.4, 0.0], [0.0, 0.3, 0.4])
+    signals = features.GetOutputPort("signals").Eval(context)
+    np.testing.assert_allclose(signals, [10.0, (10.0 - 5.0) / 0.01, 0.5,
+                                         0.5])

@@ -51,6 +51,8 @@ OPERATOR_VARIANTS: Dict[str, Dict[str, float]] = {
 
 # Goals of the operator's plan, in order.
 GOAL_ENTRANCE, GOAL_TARGET = 0, 1
+# No planned movement, nor a hold at the goal, is shorter than this (s).
+MIN_MOVEMENT_DURATION = 0.3
 
 
 def resolve_variant(operator: OperatorConfig) -> OperatorConfig:
@@ -121,7 +123,8 @@ class HumanForceModel(LeafSystem):
         # Plan: [p_a (n), p_b (n), t_a, duration, goal, phase].
         transport = float(np.linalg.norm(geometry.entrance - start))
         plan0 = np.concatenate([start, geometry.entrance, [
-            0.0, self._transport_duration(transport), GOAL_ENTRANCE, 0.0]])
+            0.0, self._planned_duration(transport, op.transport_speed),
+            GOAL_ENTRANCE, 0.0]])
         self._plan = self.DeclareDiscreteState(plan0)
         self._force = self.DeclareDiscreteState(n)  # muscle force, N
         self._sensed = self.DeclareDiscreteState(n)  # sensor reading, N
@@ -129,6 +132,7 @@ class HumanForceModel(LeafSystem):
         # Ring buffer of past positions and its write index.
         self._delay = self.DeclareDiscreteState(
             np.concatenate([np.tile(start, self._buffer_len), [0.0]]))
+        self.DeclareInitializationDiscreteUpdateEvent(self._aim_first)
         self.DeclarePeriodicDiscreteUpdateEvent(time_step, 0.0, self._update)
 
         self.DeclareStateOutputPort("f_h", self._sensed)
@@ -148,8 +152,9 @@ class HumanForceModel(LeafSystem):
                 prerequisites_of_calc={
                     self.discrete_state_ticket(self._sensed)})
 
-    def _transport_duration(self, distance: float) -> float:
-        return max(distance / self._op.transport_speed, 0.3)
+    @staticmethod
+    def _planned_duration(distance: float, mean_speed: float) -> float:
+        return max(distance / mean_speed, MIN_MOVEMENT_DURATION)
 
     def _fitts_duration(self, distance: float) -> float:
         width = 2.0 * self._geometry.tolerance
@@ -173,7 +178,8 @@ class HumanForceModel(LeafSystem):
                 goal_index, phase = GOAL_TARGET, 1.0
                 goal = geometry.target
                 distance = float(np.linalg.norm(goal - perceived))
-                duration = max(distance / self._op.insertion_speed, 0.3)
+                duration = self._planned_duration(distance,
+                                                  self._op.insertion_speed)
             else:
                 goal = geometry.entrance
                 duration = self._fitts_duration(error)
@@ -181,12 +187,20 @@ class HumanForceModel(LeafSystem):
             goal = geometry.target
             error = float(np.linalg.norm(goal - perceived))
             if error <= geometry.tolerance:
-                return np.concatenate([goal, goal, [t, 0.3, goal_index,
-                                                    phase]])
+                return np.concatenate([goal, goal, [
+                    t, MIN_MOVEMENT_DURATION, goal_index, phase]])
             duration = self._fitts_duration(error)
         aim = self._aim(goal, perceived, aim_noise)
         return np.concatenate([perceived, aim, [t, duration, goal_index,
                                                 phase]])
+
+    def _aim_first(self, context, discrete_state):
+        """At initialization, scatters the first movement's endpoint too."""
+        n = self._n
+        plan = context.get_discrete_state(self._plan).get_value().copy()
+        plan[n:2 * n] = self._aim(self._geometry.entrance, plan[:n],
+                                  self._noise_in.Eval(context)[n:])
+        discrete_state.set_value(self._plan, plan)
 
     def _update(self, context, discrete_state):
         n, op, h = self._n, self._op, self._h

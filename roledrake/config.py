@@ -11,7 +11,7 @@ values out of range are refused, naming the field, before anything is built.
 import dataclasses
 import math
 from pathlib import Path
-from typing import List, Optional, Sequence, Union
+from typing import Dict, List, Optional, Sequence, Union
 
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
@@ -91,13 +91,27 @@ class ArmTaskConfig(TaskConfig):
     ik: str = "differential"
 
 
+# Multiplicative factors applied to the nominal operator by each variant.
+OPERATOR_VARIANTS: Dict[str, Dict[str, float]] = {
+    "nominal": {},
+    "hesitant": {"transport_speed": 0.6, "insertion_speed": 0.7,
+                 "stiffness_transport": 0.8, "stiffness_precision": 0.8,
+                 "feedback_delay": 1.3},
+    "aggressive": {"transport_speed": 1.4, "insertion_speed": 1.3,
+                   "stiffness_transport": 1.3, "stiffness_precision": 1.3,
+                   "aim_error": 1.3},
+    "noisy": {"noise_coefficient": 2.0, "noise_floor": 2.0,
+              "aim_error": 1.5},
+}
+
+
 @dataclasses.dataclass
 class OperatorConfig:
     """The simulated operator (see ``docs/operator.md`` for the sources).
 
     ``variant`` scales the values below: ``nominal`` leaves them as given;
     ``hesitant``, ``aggressive`` and ``noisy`` apply the factors listed in
-    :data:`roledrake.systems.human.OPERATOR_VARIANTS`.
+    :data:`OPERATOR_VARIANTS`.
     """
 
     variant: str = "nominal"
@@ -390,7 +404,6 @@ def _validate_task(task: TaskConfig) -> None:
 
 
 def _validate_operator(operator: OperatorConfig) -> None:
-    from roledrake.systems.human import OPERATOR_VARIANTS
     _choice(operator.variant, sorted(OPERATOR_VARIANTS), "operator.variant")
     for name in ("stiffness_transport", "stiffness_precision", "hand_mass",
                  "muscle_time_constant", "max_force", "transport_speed",
@@ -411,7 +424,8 @@ def validate(scenario: Scenario) -> None:
     _require(isinstance(scenario.seed, int) and scenario.seed >= 0, "seed",
              f"must be a non-negative integer (got {scenario.seed!r})")
     _require(isinstance(scenario.episodes, int) and scenario.episodes >= 1,
-             "episodes", f"must be an integer >= 1 (got {scenario.episodes!r})")
+             "episodes",
+             f"must be an integer >= 1 (got {scenario.episodes!r})")
     _positive(scenario.time_step, "time_step")
     _require(scenario.time_step <= 0.01, "time_step",
              f"must be at most 0.01 s (got {scenario.time_step})")

@@ -61,7 +61,8 @@ def draw_task(meshcat: Meshcat, station: Station,
     if station.dim == 1:
         low_min, low_max = low_min - [0, 0.4, 0.4], low_max + [0, 0.4, 0.4]
     size = low_max - low_min
-    meshcat.SetObject(f"{ROOT}/low_area", Box(*size), Rgba(0.2, 0.8, 0.3, 0.12))
+    meshcat.SetObject(f"{ROOT}/low_area", Box(*size),
+                      Rgba(0.2, 0.8, 0.3, 0.12))
     meshcat.SetTransform(f"{ROOT}/low_area",
                          RigidTransform((low_min + low_max) / 2))
     entrance, target, start = _world_points(

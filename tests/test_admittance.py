@@ -33,8 +33,8 @@ def test_step_response_matches_closed_form():
         step_discrete(controller, context)
         t = k * H
         x, v = controller.GetOutputPort("desired_motion").Eval(context)
-        assert x == pytest.approx(u / 100.0 * (t - tau * (1 - np.exp(-t / tau))),
-                                  rel=1e-9, abs=1e-12)
+        closed_form = u / 100.0 * (t - tau * (1 - np.exp(-t / tau)))
+        assert x == pytest.approx(closed_form, rel=1e-9, abs=1e-12)
         assert v == pytest.approx(u / 100.0 * (1 - np.exp(-t / tau)),
                                   rel=1e-9)
     # Acceleration of the last tick: (u - D v) / M at t = 0.999 s.
@@ -73,8 +73,8 @@ def test_alpha_one_means_the_robot_only_follows():
     step_discrete(follower, context, times=300)
     t, tau = 0.3, 0.2
     x = follower.GetOutputPort("desired_motion").Eval(context)[0]
-    assert x == pytest.approx(12.0 / 100.0 * (t - tau * (1 - np.exp(-t / tau))),
-                              rel=1e-9)
+    closed_form = 12.0 / 100.0 * (t - tau * (1 - np.exp(-t / tau)))
+    assert x == pytest.approx(closed_form, rel=1e-9)
 
 
 @pytest.mark.parametrize("alpha", [0.1, 0.25, 0.6])

@@ -3,10 +3,10 @@ import dataclasses
 import numpy as np
 import pytest
 
-from roledrake.config import OneDofTaskConfig, OperatorConfig
+from roledrake.config import (OPERATOR_VARIANTS, OneDofTaskConfig,
+                              OperatorConfig)
 from roledrake.systems import HumanForceModel
-from roledrake.systems.human import (OPERATOR_VARIANTS, minimum_jerk,
-                                     resolve_variant)
+from roledrake.systems.human import minimum_jerk, resolve_variant
 from roledrake.task import TaskGeometry
 
 from conftest import step_discrete

@@ -48,7 +48,8 @@ def test_paper_literal_sums_with_unit_scales():
     metrics, context, geometry = _metrics(force_scale=1.0, jerk_scale=1.0)
     _fix(metrics, context, [1.0, 0.0, 0.0], [0.0, 0.0, 3.0], geometry.start)
     step_discrete(metrics, context, times=4)
-    assert _totals(metrics, context)["oes"] == pytest.approx(0.5 * 4 + 0.5 * 12)
+    expected = 0.5 * 4 + 0.5 * 12
+    assert _totals(metrics, context)["oes"] == pytest.approx(expected)
 
 
 def test_violations_count_each_exit_and_reaching_is_latched():

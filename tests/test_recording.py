@@ -61,7 +61,8 @@ def test_html_opens_offline_with_scene_and_animation(recording):
             page.route("**/*", only_local_file)
             page.goto(recording.as_uri())
             page.wait_for_function(
-                "typeof viewer !== 'undefined' && viewer.animator", timeout=60000)
+                "typeof viewer !== 'undefined' && viewer.animator",
+                timeout=60000)
             page.wait_for_function("viewer.animator.actions.length > 0",
                                    timeout=60000)
             scene = page.evaluate(SCENE_QUERY)

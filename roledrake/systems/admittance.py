@@ -59,7 +59,8 @@ class AdmittanceController(LeafSystem):
                  time_step: float):
         super().__init__()
         if config.role_law not in ROLE_LAWS:
-            raise ValueError(f"admittance.role_law: unknown {config.role_law!r}")
+            raise ValueError(
+                f"admittance.role_law: unknown {config.role_law!r}")
         x0 = np.asarray(initial_position, dtype=float)
         n = x0.size
         self._n = n

@@ -24,7 +24,7 @@ reads: the muscle force less the force that accelerates the hand.
 from __future__ import annotations
 
 import dataclasses
-from typing import Dict, Optional
+from typing import Optional
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -33,21 +33,8 @@ from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from roledrake.config import OperatorConfig
+from roledrake.config import OPERATOR_VARIANTS, OperatorConfig
 from roledrake.task import TaskGeometry
-
-# Multiplicative factors applied to the nominal operator by each variant.
-OPERATOR_VARIANTS: Dict[str, Dict[str, float]] = {
-    "nominal": {},
-    "hesitant": {"transport_speed": 0.6, "insertion_speed": 0.7,
-                 "stiffness_transport": 0.8, "stiffness_precision": 0.8,
-                 "feedback_delay": 1.3},
-    "aggressive": {"transport_speed": 1.4, "insertion_speed": 1.3,
-                   "stiffness_transport": 1.3, "stiffness_precision": 1.3,
-                   "aim_error": 1.3},
-    "noisy": {"noise_coefficient": 2.0, "noise_floor": 2.0,
-              "aim_error": 1.5},
-}
 
 # Goals of the operator's plan, in order.
 GOAL_ENTRANCE, GOAL_TARGET = 0, 1

@@ -16,7 +16,8 @@ from roledrake.io import atomic_write_text
 from roledrake.runner import EpisodeResult
 
 EPISODE_COLUMNS = ("episode", "thf", "tjerk", "oes", "completion_time",
-                   "reached", "violations", "mean_alpha", "ticks")
+                   "reached", "violations", "mean_alpha", "ticks",
+                   "max_tracking_error")
 
 
 def learning_summary(results: Sequence[EpisodeResult],
@@ -38,6 +39,8 @@ def learning_summary(results: Sequence[EpisodeResult],
     summary["oes_fell"] = bool(last < first)
     summary["reached"] = int(sum(r.reached for r in results))
     summary["violations_total"] = int(sum(r.violations for r in results))
+    summary["max_tracking_error"] = float(max(
+        r.max_tracking_error for r in results))
     return summary
 
 

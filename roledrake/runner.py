@@ -29,7 +29,9 @@ class EpisodeResult:
 
     THF (N) and TJerk (m/s^3) are sums over the episode's ``ticks`` control
     ticks; OES is Eq. 5 with the scenario's scales; ``completion_time`` (s)
-    is NaN when the target was not reached within the time limit.
+    is NaN when the target was not reached within the time limit;
+    ``max_tracking_error`` (m) is the largest distance between the panel
+    and the admittance command over the 100 Hz samples.
 
     ``series`` holds ``time`` (s), ``alpha``, ``f_h`` (N), ``position`` (m),
     ``desired_position`` (m) and ``jerk`` (m/s^3), one row per sample.
@@ -44,6 +46,7 @@ class EpisodeResult:
     violations: int
     mean_alpha: float
     ticks: int
+    max_tracking_error: float
     series: Dict[str, np.ndarray] = dataclasses.field(repr=False)
 
     def summary(self) -> Dict[str, float]:
@@ -128,7 +131,10 @@ class EpisodeRunner:
                              else float("nan")),
             reached=reached, violations=int(totals["violations"]),
             mean_alpha=float(np.mean(series["alpha"])),
-            ticks=int(totals["ticks"]), series=series)
+            ticks=int(totals["ticks"]),
+            max_tracking_error=float(np.max(np.linalg.norm(
+                series["position"] - series["desired_position"], axis=1))),
+            series=series)
 
     def _series(self, context) -> Dict[str, np.ndarray]:
         n = self.system.station.dim

@@ -42,6 +42,7 @@ Simulator jumps from tick to tick without integrating.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import importlib.resources
 import math
@@ -132,17 +133,15 @@ def models_directory() -> Path:
         FileNotFoundError: if neither location holds ``package.xml``.
     """
     candidates = []
-    try:
-        # A regular or namespace package; package.xml resolves to a file
-        # path for a normal (not zipped) install.
+    # Not installed (a bare source tree on sys.path): the fallback below.
+    with contextlib.suppress(ImportError, TypeError, ValueError,
+                             NotImplementedError):
+        # package.xml resolves to a file path for a normal (not zipped)
+        # install.
         candidate = importlib.resources.files("roledrake.models").joinpath(
             "package.xml")
         if isinstance(candidate, Path):
             candidates.append(candidate.parent)
-    except (ImportError, TypeError, ValueError, NotImplementedError):
-        # An editable install cannot import roledrake.models while models/
-        # has no __init__.py; the source-tree fallback below covers it.
-        pass
     candidates.append(Path(__file__).resolve().parent.parent / "models")
     for candidate in candidates:
         if (candidate / "package.xml").is_file():

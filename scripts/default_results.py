@@ -61,8 +61,8 @@ def main() -> None:
     print("| run | episodes | OES first | OES last | change | THF first | "
           "THF last | TJerk first | TJerk last | time first (s) | "
           "time last (s) | alpha first | alpha last | reached | "
-          "violations | wall (s) |")
-    print("|" + " --- |" * 16)
+          "violations | max tracking error (mm) | wall (s) |")
+    print("|" + " --- |" * 17)
     for name, (s, wall) in summaries.items():
         print(f"| {name} | {s['episodes']} (window {s['window']}) | "
               f"{s['oes_first_mean']:.1f} | {s['oes_last_mean']:.1f} | "
@@ -74,7 +74,7 @@ def main() -> None:
               f"{s['mean_alpha_first_mean']:.2f} | "
               f"{s['mean_alpha_last_mean']:.2f} | "
               f"{s['reached']}/{s['episodes']} | {s['violations_total']} | "
-              f"{wall:.1f} |")
+              f"{1000 * s['max_tracking_error']:.2f} | {wall:.1f} |")
     print(f"\ntotal wall time {time.perf_counter() - started:.1f} s "
           f"with {args.workers} workers")
 

@@ -65,6 +65,7 @@ def test_arm_learning_run_tracks_the_admittance_command():
         series = result.series
         error = np.linalg.norm(series["position"] - series["desired_position"],
                                axis=1)
+        assert result.max_tracking_error == error.max()
         assert error.max() < ARM_TRACKING_TOLERANCE, error.max()
         start = np.array(runner.scenario.task.start)
         np.testing.assert_allclose(series["position"][0], start, atol=1e-3)

@@ -20,7 +20,8 @@ def _result(episode, oes, time=5.0, reached=True, samples=3, dim=3):
     return EpisodeResult(episode=episode, thf=2 * oes, tjerk=3 * oes, oes=oes,
                          completion_time=time if reached else math.nan,
                          reached=reached, violations=episode % 2,
-                         mean_alpha=0.4, ticks=5000, series=series)
+                         mean_alpha=0.4, ticks=5000, max_tracking_error=1e-4,
+                         series=series)
 
 
 def test_summary_compares_first_and_last_five():

@@ -16,7 +16,6 @@ from __future__ import annotations
 import dataclasses
 from typing import Dict, Optional
 
-import numpy as np
 from pydrake.common import RandomDistribution
 from pydrake.geometry import Meshcat
 from pydrake.systems.framework import Diagram, DiagramBuilder
@@ -57,11 +56,10 @@ def add_human(builder: DiagramBuilder, scenario: Scenario,
               station: Station, geometry: TaskGeometry) -> HumanForceModel:
     """Adds the simulated operator, its noise source, and applies its force
     to the panel."""
-    axes = np.eye(3)[:, :station.dim]
     human = builder.AddNamedSystem("human", HumanForceModel(
         scenario.operator, geometry, scenario.time_step,
         panel_body_index=station.panel_body.index(), p_BP=station.p_BP,
-        force_axes=axes))
+        force_axes=station.task_axes))
     noise = builder.AddNamedSystem("human_noise", RandomSource(
         RandomDistribution.kGaussian, 2 * station.dim, scenario.time_step))
     builder.Connect(noise.get_output_port(), human.GetInputPort("noise"))

@@ -218,6 +218,12 @@ class Station:
     diff_ik: Optional[DifferentialInverseKinematicsIntegrator] = None
     interpolator: Optional[StateInterpolatorWithDiscreteDerivative] = None
 
+    @property
+    def task_axes(self) -> np.ndarray:
+        """World directions (3 x dim) of the task coordinates: the identity
+        on the arm, world x for the 1-DOF panel."""
+        return np.eye(3)[:, :self.dim]
+
     def set_initial_conditions(self, root_context: Context) -> None:
         """Puts the state of every station system in ``root_context`` at the
         task start: P at ``task.start``, at rest, commands consistent.

@@ -40,7 +40,7 @@ def _task_frame(station: Station):
     On the arm task coordinates are world coordinates; the 1-DOF axis is
     world x at P's start height and lateral position.
     """
-    axes = np.eye(3)[:, :station.dim]
+    axes = station.task_axes
     offset = np.zeros(3)
     if station.dim == 1:
         offset = station.X_WP_start.translation() * [0.0, 1.0, 1.0]

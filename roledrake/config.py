@@ -208,7 +208,8 @@ class MetricsConfig:
     w2: float = 0.5
     force_scale: float = 10.0  # N
     jerk_scale: float = 30.0  # m/s^3
-    # Jerk of the "commanded" admittance trajectory (the only signal now).
+    # Jerk of the "commanded" admittance trajectory, or of the "measured"
+    # panel motion (second backward difference of its velocity).
     jerk_signal: str = "commanded"
 
 
@@ -491,7 +492,8 @@ def validate(scenario: Scenario) -> None:
              f"{metrics.w2})")
     _positive(metrics.force_scale, "metrics.force_scale")
     _positive(metrics.jerk_scale, "metrics.jerk_scale")
-    _choice(metrics.jerk_signal, ["commanded"], "metrics.jerk_signal")
+    _choice(metrics.jerk_signal, ["commanded", "measured"],
+            "metrics.jerk_signal")
 
     visualization = scenario.visualization
     _require(-scenario.episodes <= visualization.record_episode

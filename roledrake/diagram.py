@@ -16,10 +16,12 @@ from __future__ import annotations
 import dataclasses
 from typing import Dict, Optional
 
+import numpy as np
 from pydrake.common import RandomDistribution
 from pydrake.geometry import Meshcat
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import (LogVectorOutput, RandomSource,
+from pydrake.systems.primitives import (DiscreteDerivative, LogVectorOutput,
+                                        MatrixGain, RandomSource,
                                         VectorLogSink)
 
 from roledrake.config import Scenario
@@ -121,13 +123,38 @@ def add_role_allocator(builder: DiagramBuilder, scenario: Scenario,
     return features, encoder, allocator
 
 
+def add_measured_jerk(builder: DiagramBuilder, station: Station,
+                      time_step: float):
+    """Jerk of the measured panel motion: the second backward difference of
+    the measured velocity, in Drake's C++ primitives.
+
+    Returns:
+        The output port of the jerk (dim) m/s^3.
+    """
+    dim = station.dim
+    velocity = builder.AddNamedSystem("measured_velocity", MatrixGain(
+        np.hstack([np.zeros((dim, dim)), np.eye(dim)])))
+    acceleration = builder.AddNamedSystem(
+        "measured_acceleration", DiscreteDerivative(dim, time_step))
+    jerk = builder.AddNamedSystem("measured_jerk",
+                                  DiscreteDerivative(dim, time_step))
+    builder.Connect(station.panel_state_output, velocity.get_input_port())
+    builder.Connect(velocity.get_output_port(), acceleration.get_input_port())
+    builder.Connect(acceleration.get_output_port(), jerk.get_input_port())
+    return jerk.get_output_port()
+
+
 def add_metrics(builder: DiagramBuilder, scenario: Scenario,
                 station: Station, geometry: TaskGeometry, f_h_port,
-                jerk_port) -> CooperationMetrics:
-    """Adds THF/TJerk/OES and boundary-violation bookkeeping."""
+                commanded_jerk_port) -> CooperationMetrics:
+    """Adds THF/TJerk/OES and boundary-violation bookkeeping, on the jerk
+    signal ``metrics.jerk_signal`` names (commanded or measured)."""
     metrics = builder.AddNamedSystem("metrics", CooperationMetrics(
         scenario.metrics, geometry, scenario.time_step))
     builder.Connect(f_h_port, metrics.GetInputPort("f_h"))
+    jerk_port = (commanded_jerk_port
+                 if scenario.metrics.jerk_signal == "commanded"
+                 else add_measured_jerk(builder, station, scenario.time_step))
     builder.Connect(jerk_port, metrics.GetInputPort("jerk"))
     builder.Connect(station.panel_state_output,
                     metrics.GetInputPort("panel_state"))

@@ -100,3 +100,16 @@ def test_cli_run_records_html(tmp_path):
     assert html.startswith("<!DOCTYPE html>") or "<html" in html[:200]
     assert "MeshCat.Viewer" in html
     assert len(html) > 1_000_000    # the viewer, the scene and the animation
+
+
+def test_measured_jerk_is_close_to_commanded_on_the_one_dof_model():
+    runs = {signal: _run("one_dof", 1, "learning.mode=fixed",
+                         f"metrics.jerk_signal={signal}")[1][0]
+            for signal in ("commanded", "measured")}
+    # The signal is only measured, so the motion is the same ...
+    assert runs["measured"].thf == runs["commanded"].thf
+    # ... and the 1-DOF panel tracks its command closely, so the two jerks
+    # agree to within a few percent (6 % with the defaults).
+    assert runs["measured"].tjerk == pytest.approx(runs["commanded"].tjerk,
+                                                   rel=0.15)
+    assert runs["measured"].tjerk != runs["commanded"].tjerk

@@ -16,6 +16,10 @@ from typing import Dict, List, Optional, Sequence, Union
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 PAPER_ACTIONS = [0.1, 0.2, 0.4, 0.6, 0.8, 1.0]
+# roledrake's own arm, and the ways the arm station can turn the desired
+# panel motion into joint targets.
+ARM_MODEL_URL = "package://roledrake/roledrake_arm.urdf"
+ARM_IK_METHODS = ("differential", "analytic")
 
 
 class ConfigError(ValueError):
@@ -84,7 +88,7 @@ class ArmTaskConfig(TaskConfig):
     low_area_max: List[float] = _list(1.5, 0.6, 1.6)
     # Panel thickness, width and height (m): a 1.2 m x 1.8 m unitized panel.
     panel_size: List[float] = _list(0.08, 1.2, 1.8)
-    arm_model: str = "package://roledrake/roledrake_arm.urdf"
+    arm_model: str = ARM_MODEL_URL
     # Joint targets from "differential" IK (the QP integrator, with joint
     # velocity limits) or the arm's closed-form "analytic" IK (about twice
     # as fast per tick, no velocity limits).
@@ -401,7 +405,7 @@ def _validate_task(task: TaskConfig) -> None:
                  "must be [thickness, width, height]")
         for index, value in enumerate(task.panel_size):
             _positive(value, f"task.panel_size[{index}]")
-        _choice(task.ik, ["differential", "analytic"], "task.ik")
+        _choice(task.ik, ARM_IK_METHODS, "task.ik")
 
 
 def _validate_operator(operator: OperatorConfig) -> None:

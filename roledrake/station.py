@@ -90,19 +90,19 @@ from pydrake.systems.primitives import (
     StateInterpolatorWithDiscreteDerivative,
 )
 
-from roledrake.config import ArmTaskConfig, OneDofTaskConfig, TaskConfig
+from roledrake.config import (ARM_IK_METHODS, ARM_MODEL_URL, ArmTaskConfig,
+                              OneDofTaskConfig, TaskConfig)
+from roledrake.systems.human import minimum_jerk
 
 #: Name under which the models folder is registered with a Parser.
 PACKAGE_NAME = "roledrake"
 #: URL of roledrake's arm (the default of ``ArmTaskConfig.arm_model``).
-ARM_URL = "package://roledrake/roledrake_arm.urdf"
+ARM_URL = ARM_MODEL_URL
 #: Frames of the arm model the station uses.
 ARM_BASE_FRAME = "base_link"
 ARM_FLANGE_FRAME = "flange"
 #: Joint names of the arm model, base to flange.
 ARM_JOINTS = tuple(f"joint_{i}" for i in range(1, 7))
-#: Tracking chains of the arm station (see :func:`add_arm_station`).
-ARM_IK_METHODS = ("differential", "analytic")
 
 # Colours (RGBA).
 _GLASS = np.array([0.45, 0.68, 0.90, 0.35])
@@ -113,7 +113,7 @@ _FLOOR = np.array([0.78, 0.78, 0.76, 1.0])
 _RAIL = np.array([0.30, 0.30, 0.32, 1.0])
 
 # The 1-DOF scene: the panel's size (the arm task's default) and P's height.
-_ONE_DOF_PANEL_SIZE = (0.08, 1.2, 1.8)
+_ONE_DOF_PANEL_SIZE = tuple(ArmTaskConfig().panel_size)
 _ONE_DOF_HEIGHT = 1.2
 
 
@@ -1084,12 +1084,11 @@ def minimum_jerk_motion(points: Sequence[Sequence[float]],
     for a, b, duration in zip(points[:-1], points[1:], durations):
         n = max(2, int(math.ceil(duration / sample_period)))
         for k in range(1, n + 1):
-            tau = k / n
-            s = tau**3 * (10 - 15 * tau + 6 * tau**2)
-            ds = 30 * tau**2 * (1 - tau)**2 / duration
-            times.append(t0 + tau * duration)
-            positions.append(a + (b - a) * s)
-            velocities.append((b - a) * ds)
+            elapsed = k / n * duration
+            position, velocity = minimum_jerk(a, b, elapsed, duration)
+            times.append(t0 + elapsed)
+            positions.append(position)
+            velocities.append(velocity)
         t0 += duration
     return PiecewisePolynomial.CubicHermite(
         np.array(times), np.array(positions).T, np.array(velocities).T)

@@ -316,6 +316,14 @@ def load_scenario(path: Optional[Union[str, Path]] = None,
     return scenario
 
 
+def load_scenario_text(text: str, origin: str = "scenario") -> Scenario:
+    """Reads and validates a scenario from YAML text (e.g. from
+    :func:`dump_scenario`); ``origin`` names it in errors."""
+    scenario = _load(text, default_scenario("arm"), origin)
+    validate(scenario)
+    return scenario
+
+
 def dump_scenario(scenario: Scenario) -> str:
     """The scenario as YAML that :func:`load_scenario` reads back."""
     return yaml_dump_typed(scenario)

@@ -67,9 +67,12 @@ class EpisodeRunner:
     Args:
         scenario: a validated scenario.
         meshcat: optional Meshcat to draw and record into.
+        q_table: optional Q-table to start from, shape (states, actions)
+            (for example a learned one, evaluated with ``mode: frozen``).
     """
 
-    def __init__(self, scenario: Scenario, meshcat: Optional[Meshcat] = None):
+    def __init__(self, scenario: Scenario, meshcat: Optional[Meshcat] = None,
+                 q_table: Optional[np.ndarray] = None):
         self.scenario = scenario
         self.meshcat = meshcat
         self.system: CooperationDiagram = make_diagram(scenario, meshcat)
@@ -80,6 +83,10 @@ class EpisodeRunner:
             self.system.allocator.GetMyMutableContextFromRoot(root))
         self.q_table = self.system.allocator.get_q_table(
             self._allocator_context)
+        if q_table is not None:
+            self.system.allocator.set_q_table(self._allocator_context,
+                                              q_table)
+            self.q_table = np.array(q_table, dtype=float)
         self.simulator.set_monitor(self._monitor)
 
     def _monitor(self, root_context):

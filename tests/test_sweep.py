@@ -1,0 +1,45 @@
+"""A sweep gives the same results whichever executor runs it."""
+
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+
+from roledrake.config import dump_scenario, load_scenario
+from roledrake.sweep import run_scenario, run_sweep
+
+
+def _scenarios():
+    return [load_scenario(task="one_dof", overrides=[
+        f"seed={seed}", "episodes=2", "task.time_limit=1.0",
+        "visualization.record=false"]) for seed in (0, 1)]
+
+
+def _same(a, b):
+    np.testing.assert_equal(a.episodes, b.episodes)  # NaN == NaN here
+    np.testing.assert_array_equal(a.q_table, b.q_table)
+
+
+def test_process_pool_matches_serial():
+    scenarios = _scenarios()
+    serial = [run_scenario(dump_scenario(s), keep_series=1)
+              for s in scenarios]
+    pooled = run_sweep(scenarios, workers=2, keep_series=1)
+    for a, b in zip(serial, pooled):
+        _same(a, b)
+        np.testing.assert_array_equal(a.series[0]["alpha"],
+                                      b.series[0]["alpha"])
+    assert serial[0].episodes[0]["oes"] != serial[1].episodes[0]["oes"]
+
+
+def test_any_executor_and_starting_q_table():
+    scenarios = _scenarios()[:1]
+    learned = run_sweep(scenarios, workers=1)[0]
+    with ThreadPoolExecutor(1) as pool:
+        again = run_sweep(scenarios, executor=pool)[0]
+    _same(learned, again)
+    frozen = load_scenario(task="one_dof", overrides=[
+        "episodes=1", "task.time_limit=1.0", "learning.mode=frozen",
+        "visualization.record=false"])
+    evaluated = run_sweep([frozen], workers=1,
+                          q_tables=[learned.q_table])[0]
+    np.testing.assert_array_equal(evaluated.q_table, learned.q_table)

@@ -8,7 +8,8 @@ import time
 from pathlib import Path
 from typing import List, Optional
 
-from roledrake.config import TASKS, ConfigError, dump_scenario, load_scenario
+from roledrake.config import (TASKS, ConfigError, dump_scenario,
+                              load_scenario, load_scenario_text)
 
 DESCRIPTION = """\
 roledrake: Q-learning role allocation for physical human-robot cooperation
@@ -19,7 +20,22 @@ roledrake: Q-learning role allocation for physical human-robot cooperation
   roledrake run --task one_dof    the paper's 1-DOF model instead
   roledrake config > my.yaml      the full default configuration, to edit
   roledrake run --config my.yaml --set metrics.w1=0.8 --set metrics.w2=0.2
+  roledrake run --checkpoint run.ckpt           save after every episode
+  roledrake run --checkpoint run.ckpt --resume  continue a stopped run
+
+Every error prints one line naming the problem and exits with status 2.
 """
+
+
+class UsageError(Exception):
+    """A command line the user can correct; printed as one line."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports a bad command line as one line, exit 2."""
+
+    def error(self, message):
+        raise UsageError(f"{message} (see {self.prog} --help)")
 
 
 def _add_scenario_arguments(parser: argparse.ArgumentParser) -> None:
@@ -34,10 +50,11 @@ def _add_scenario_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="roledrake", description=DESCRIPTION,
         formatter_class=argparse.RawDescriptionHelpFormatter)
-    commands = parser.add_subparsers(dest="command", required=True)
+    commands = parser.add_subparsers(dest="command", required=True,
+                                     parser_class=_Parser)
 
     run = commands.add_parser(
         "run", help="run an experiment and write its results",
@@ -55,6 +72,14 @@ def build_parser() -> argparse.ArgumentParser:
                      help="skip Meshcat and the HTML recording")
     run.add_argument("--quiet", action="store_true",
                      help="no per-episode progress lines")
+    run.add_argument("--checkpoint", type=Path, metavar="PATH",
+                     help="save the Q-table and run state here after "
+                          "every episode (refused if PATH exists, unless "
+                          "--resume)")
+    run.add_argument("--resume", action="store_true",
+                     help="continue the run saved in --checkpoint: its "
+                          "scenario, or the one given if it differs only "
+                          "in episodes and visualization")
 
     config = commands.add_parser(
         "config", help="print the resolved scenario as YAML",
@@ -63,7 +88,7 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _scenario(args):
+def _scenario(args, base=None):
     overrides = list(args.overrides)
     for field in ("episodes", "seed"):
         value = getattr(args, field, None)
@@ -71,33 +96,88 @@ def _scenario(args):
             overrides.append(f"{field}={value}")
     if getattr(args, "no_record", False):
         overrides.append("visualization.record=false")
-    return load_scenario(args.config, overrides, task=args.task)
+    return load_scenario(args.config, overrides, task=args.task, base=base)
+
+
+def _check_writable(folder: Path, what: str) -> None:
+    """Refuses, before anything runs, a folder that cannot be written."""
+    import tempfile
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as error:
+        raise UsageError(f"{what} {str(folder)!r} cannot be written "
+                         f"({error.strerror})") from None
+
+
+def _resumed(args):
+    """(scenario, saved RunState or None) for ``run``, checked."""
+    from roledrake.checkpoint import load_checkpoint, resume_mismatch
+    if args.resume and args.checkpoint is None:
+        raise UsageError("--resume needs --checkpoint PATH")
+    if args.checkpoint is None:
+        return _scenario(args), None
+    if not args.resume:
+        if args.checkpoint.exists():
+            raise UsageError(f"checkpoint {str(args.checkpoint)!r} exists; "
+                             f"pass --resume to continue it, or remove it")
+        _check_writable(args.checkpoint.parent, "checkpoint folder")
+        return _scenario(args), None
+    state = load_checkpoint(args.checkpoint)
+    saved = load_scenario_text(state.scenario_yaml,
+                               origin=f"checkpoint {args.checkpoint}")
+    if args.task is not None and TASKS[args.task] is not type(saved.task):
+        raise UsageError(f"resume mismatch: --task {args.task}, but the "
+                         f"checkpoint's task is {type(saved.task).__name__}")
+    scenario = _scenario(args, base=saved)
+    mismatch = resume_mismatch(state, scenario)
+    if mismatch:
+        raise UsageError(f"resume mismatch: {mismatch}")
+    load_checkpoint(args.checkpoint, scenario)  # the Q-table's shape
+    if state.episodes_done >= scenario.episodes:
+        raise UsageError(f"nothing to resume: checkpoint "
+                         f"{str(args.checkpoint)!r} has "
+                         f"{state.episodes_done} of {scenario.episodes} "
+                         f"episodes (pass --episodes N to run more)")
+    return scenario, state
 
 
 def _run(args) -> int:
-    scenario = _scenario(args)
+    scenario, saved = _resumed(args)
+    _check_writable(args.out, "output folder")
     # Imported here so that `roledrake config` and `--help` stay quick.
+    from roledrake.checkpoint import run_state, save_checkpoint
     from roledrake.plots import plot_episode, plot_learning_curve
     from roledrake.results import learning_summary, write_results
-    from roledrake.runner import EpisodeRunner
+    from roledrake.runner import EpisodeResult, EpisodeRunner
     from roledrake.visualization import save_recording, start_meshcat
 
     meshcat = start_meshcat() if scenario.visualization.record else None
     started = time.perf_counter()
-    runner = EpisodeRunner(scenario, meshcat)
+    runner = EpisodeRunner(scenario, meshcat, q_table=(
+        saved.q_table if saved is not None else None))
     total = scenario.episodes
+    results = [EpisodeResult(**summary, series={})
+               for summary in (saved.results if saved is not None else [])]
 
     def progress(result):
+        results.append(result)
+        if args.checkpoint is not None:
+            save_checkpoint(args.checkpoint,
+                            run_state(scenario, results, runner.q_table))
         if args.quiet:
             return
+        ending = ("" if result.status in ("reached", "time limit")
+                  else f"  STOPPED: {result.status}")
         print(f"episode {result.episode + 1:3d}/{total}  "
               f"OES {result.oes:10.1f}  time {result.completion_time:6.2f} s"
               f"  violations {result.violations}  mean alpha "
               f"{result.mean_alpha:.2f}  "
-              f"[{time.perf_counter() - started:6.1f} s]", file=sys.stderr,
-              flush=True)
+              f"[{time.perf_counter() - started:6.1f} s]{ending}",
+              file=sys.stderr, flush=True)
 
-    results = runner.run(progress=progress)
+    runner.run(progress=progress, start=len(results))
     files = write_results(args.out, scenario, results)
     files["learning_curve"] = plot_learning_curve(
         results, args.out / "learning_curve.png")
@@ -128,18 +208,23 @@ def _run(args) -> int:
 
 
 def main(argv: Optional[List[str]] = None) -> int:
-    args = build_parser().parse_args(argv)
+    from roledrake.checkpoint import CheckpointError
     try:
+        args = build_parser().parse_args(argv)
         if args.command == "config":
             sys.stdout.write(dump_scenario(_scenario(args)))
             return 0
         return _run(args)
-    except ConfigError as error:
-        print(f"roledrake: error: {error}", file=sys.stderr)
-        return 2
+    except (ConfigError, CheckpointError, UsageError) as error:
+        message = str(error)
     except OSError as error:
-        print(f"roledrake: error: {error}", file=sys.stderr)
-        return 1
+        where = f" {error.filename!r}" if error.filename else ""
+        message = f"cannot use{where}: {error.strerror or error}"
+    except KeyboardInterrupt:
+        print("roledrake: interrupted", file=sys.stderr)
+        return 130
+    print(f"roledrake: error: {message}", file=sys.stderr)
+    return 2
 
 
 if __name__ == "__main__":

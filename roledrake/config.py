@@ -8,14 +8,19 @@ values out of range are refused, naming the field, before anything is built.
 """
 
 
+import copy
 import dataclasses
 import math
 from pathlib import Path
 from typing import Dict, List, Optional, Sequence, Union
 
+import yaml
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 PAPER_ACTIONS = [0.1, 0.2, 0.4, 0.6, 0.8, 1.0]
+# The paper keeps the human's role alpha_1 at 0.1 or more: the robot never
+# amplifies the human's force more than tenfold.
+MIN_HUMAN_ROLE = 0.1
 # roledrake's own arm, and the ways the arm station can turn the desired
 # panel motion into joint targets.
 ARM_MODEL_URL = "package://roledrake/roledrake_arm.urdf"
@@ -162,6 +167,17 @@ class AdmittanceConfig:
     role_law: str = "force_scaling"
     # Source of f_r in the literal law.
     literal_robot_force: str = "measured_human_force"
+    # Safety limits of the commanded motion (see docs/reliability.md): the
+    # driving force (N), acceleration (m/s^2) and speed (m/s) are clipped to
+    # these; the defaults sit above what the nominal operator can produce
+    # (150 N / alpha_1 0.1 = 1500 N), so they bind only on a fault.
+    max_force: float = 2000.0
+    max_acceleration: float = 100.0
+    max_speed: float = 2.0
+    # The loop counts as diverged, and the episode stops, once the limits
+    # have bound this long (s) net: the count rises 1 s per second while a
+    # limit binds and falls 1 s per second while none does.
+    max_saturation_time: float = 0.5
 
 
 @dataclasses.dataclass
@@ -276,18 +292,74 @@ def _override_yaml(key: str, value: str, scenario: Scenario) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _load(data: str, defaults: Scenario, origin: str) -> Scenario:
+def _load(data: str, defaults: Scenario, origin: str,
+          locate: bool = True) -> Scenario:
+    if not data.strip():
+        return copy.deepcopy(defaults)  # an empty file changes nothing
     try:
         return yaml_load_typed(schema=Scenario, data=data, defaults=defaults)
     except Exception as error:  # yaml_load_typed raises several types.
-        message = str(error).strip().splitlines()[0] if str(error) else repr(
-            error)
-        raise ConfigError(f"{origin}: {message}") from None
+        located = _locate_error(data, defaults) if locate else None
+        raise ConfigError(f"{origin}: {located or _one_line(error)}"
+                          ) from None
+
+
+def _one_line(error: Exception) -> str:
+    """The first line of a loader's message, plus its line number."""
+    lines = [line.strip() for line in str(error).splitlines() if line.strip()]
+    if not lines:
+        return repr(error)
+    where = next((line for line in lines[1:] if ", line " in line), "")
+    where = where[where.index("line "):].rstrip(":") if where else ""
+    return lines[0] + (f" ({where})" if where else "")
+
+
+class _TagTolerantLoader(yaml.SafeLoader):
+    """Reads a scenario file as plain data, remembering task tags."""
+
+
+_TagTolerantLoader.add_multi_constructor(
+    "!", lambda loader, tag, node: {"__tag__": tag,
+                                    **loader.construct_mapping(node)})
+
+
+def _leaves(data, prefix=""):
+    if isinstance(data, dict):
+        for key, value in data.items():
+            if key != "__tag__":
+                yield from _leaves(value, f"{prefix}{key}.")
+    else:
+        yield prefix[:-1], data
+
+
+def _locate_error(data: str, defaults: Scenario) -> Optional[str]:
+    """``"field: message"`` for the first value the typed loader refuses,
+    found by loading each leaf of ``data`` alone; None if none fails."""
+    try:
+        document = yaml.load(data, Loader=_TagTolerantLoader)
+    except yaml.YAMLError:
+        return None
+    if not isinstance(document, dict):
+        return None
+    task = document.get("task")
+    tags = {cls.__name__: cls for cls in TASKS.values()}
+    if isinstance(task, dict) and task.get("__tag__") in tags:
+        defaults = Scenario(task=tags[task["__tag__"]]())
+    for field, value in _leaves(document):
+        text = yaml.safe_dump(value, default_flow_style=True).strip()
+        text = text.removesuffix("...").strip()
+        try:
+            yaml_load_typed(schema=Scenario, defaults=defaults,
+                            data=_override_yaml(field, text, defaults))
+        except Exception as error:  # the same loader errors as above
+            return f"{field}: {_one_line(error)}"
+    return None
 
 
 def load_scenario(path: Optional[Union[str, Path]] = None,
                   overrides: Sequence[str] = (),
-                  task: Optional[str] = None) -> Scenario:
+                  task: Optional[str] = None,
+                  base: Optional[Scenario] = None) -> Scenario:
     """Loads, overrides and validates a scenario.
 
     Args:
@@ -296,11 +368,13 @@ def load_scenario(path: Optional[Union[str, Path]] = None,
             value parsed as YAML (``learning.actions=[0.2, 0.5, 1.0]``).
         task: start from this task's defaults ("arm" or "one_dof"); a
             ``task: !OneDofTaskConfig`` tag in the file also selects it.
+        base: start from this scenario instead (e.g. a checkpoint's).
 
     Raises:
         ConfigError: naming the offending field.
     """
-    scenario = default_scenario(task or "arm")
+    scenario = (copy.deepcopy(base) if base is not None
+                else default_scenario(task or "arm"))
     if path is not None:
         path = Path(path)
         if not path.is_file():
@@ -311,7 +385,7 @@ def load_scenario(path: Optional[Union[str, Path]] = None,
         if not sep:
             raise ConfigError(f"override {item!r}: expected field=value")
         scenario = _load(_override_yaml(key.strip(), value.strip(), scenario),
-                         scenario, f"override {key.strip()}")
+                         scenario, f"override {key.strip()}", locate=False)
     validate(scenario)
     return scenario
 
@@ -332,14 +406,31 @@ def dump_scenario(scenario: Scenario) -> str:
 # ----------------------------------------------------------------------------
 # Validation: every check names the field it refuses.
 
+# Bounds that keep a run's memory and time finite: Q has
+# sets_per_signal ** 4 rows; the operator keeps feedback_delay / time_step
+# past positions; the logs keep time_limit * 100 samples.
+MAX_SETS_PER_SIGNAL = 10
+MAX_FEEDBACK_DELAY = 1.0  # s
+MAX_TIME_LIMIT = 600.0  # s
+MIN_TIME_STEP = 1e-4  # s
+MAX_TIME_STEP = 0.01  # s
+# Tolerance (relative) of "a whole multiple of the time step".
+_TICK_TOLERANCE = 1e-9
+
 
 def _require(condition: bool, field: str, message: str) -> None:
     if not condition:
         raise ConfigError(f"{field}: {message}")
 
 
+def _number(value, field: str) -> None:
+    _require(isinstance(value, (int, float)) and not isinstance(value, bool),
+             field, f"must be a number (got {value!r})")
+
+
 def _finite(value: float, field: str) -> None:
-    _require(isinstance(value, (int, float)) and math.isfinite(value), field,
+    _number(value, field)
+    _require(math.isfinite(value), field,
              f"must be a finite number (got {value!r})")
 
 
@@ -358,40 +449,69 @@ def _fraction(value: float, field: str) -> None:
     _require(0 <= value <= 1, field, f"must lie in [0, 1] (got {value})")
 
 
+def _integer(value, field: str, minimum: int) -> None:
+    _require(isinstance(value, int) and not isinstance(value, bool)
+             and value >= minimum, field,
+             f"must be an integer >= {minimum} (got {value!r})")
+
+
 def _choice(value: str, options: Sequence[str], field: str) -> None:
-    _require(value in options, field,
+    _require(isinstance(value, str) and value in options, field,
              f"must be one of {list(options)} (got {value!r})")
 
 
-def _range(values: List[float], field: str) -> None:
-    _require(len(values) == 2, field,
-             f"must be [low, high] (got {values!r})")
+def _flag(value, field: str) -> None:
+    _require(isinstance(value, bool), field,
+             f"must be true or false (got {value!r})")
+
+
+def _vector(values, length: Optional[int], field: str) -> None:
+    _require(isinstance(values, (list, tuple)), field,
+             f"must be a list of numbers (got {values!r})")
+    if length is not None:
+        _require(len(values) == length, field,
+                 f"must have {length} entries (got {len(values)})")
     for index, value in enumerate(values):
         _finite(value, f"{field}[{index}]")
+
+
+def _range(values: List[float], field: str) -> None:
+    _vector(values, 2, field)
     _require(values[0] < values[1], field,
              f"low must be below high (got {values!r})")
 
 
-def _validate_task(task: TaskConfig) -> None:
+def _ticks(duration: float, time_step: float) -> Optional[int]:
+    """``duration`` in whole ticks of ``time_step``, or None."""
+    ratio = duration / time_step
+    ticks = round(ratio)
+    return ticks if abs(ratio - ticks) <= _TICK_TOLERANCE * ratio else None
+
+
+def _role(value: float, field: str) -> None:
+    _finite(value, field)
+    _require(MIN_HUMAN_ROLE <= value <= 1, field,
+             f"a role alpha_1 must lie in [{MIN_HUMAN_ROLE}, 1] "
+             f"(got {value})")
+
+
+def _validate_task(task: TaskConfig, time_step: float) -> None:
+    _require(isinstance(task, (ArmTaskConfig, OneDofTaskConfig)), "task",
+             f"must be an ArmTaskConfig or a OneDofTaskConfig (got "
+             f"{type(task).__name__})")
+    _vector(task.start, None, "task.start")
     dim = task.dim
-    _require(dim in (1, 3), "task.start",
-             f"must have 1 (one_dof) or 3 (arm) coordinates (got {dim})")
-    if isinstance(task, OneDofTaskConfig):
-        _require(dim == 1, "task.start", "the one_dof task has 1 coordinate")
-    if isinstance(task, ArmTaskConfig):
-        _require(dim == 3, "task.start", "the arm task has 3 coordinates")
-    for name in ("start", "entrance", "target", "low_area_min",
-                 "low_area_max"):
-        values = getattr(task, name)
-        _require(len(values) == dim, f"task.{name}",
-                 f"must have {dim} coordinates like task.start "
-                 f"(got {len(values)})")
-        for index, value in enumerate(values):
-            _finite(value, f"task.{name}[{index}]")
+    expected = 1 if isinstance(task, OneDofTaskConfig) else 3
+    _require(dim == expected, "task.start",
+             f"the {'one_dof' if expected == 1 else 'arm'} task has "
+             f"{expected} coordinate{'s' * (expected > 1)} (got {dim})")
+    for name in ("entrance", "target", "low_area_min", "low_area_max"):
+        _vector(getattr(task, name), dim, f"task.{name}")
     for index, (low, high) in enumerate(zip(task.low_area_min,
                                             task.low_area_max)):
         _require(low < high, f"task.low_area_min[{index}]",
-                 "must be below task.low_area_max")
+                 f"must be below task.low_area_max[{index}] (got {low} >= "
+                 f"{high})")
     for name in ("start", "entrance"):
         point = getattr(task, name)
         inside = all(low <= p <= high for p, low, high in zip(
@@ -404,15 +524,40 @@ def _validate_task(task: TaskConfig) -> None:
     _positive(task.opening_half_width, "task.opening_half_width")
     _non_negative(task.overshoot_allowance, "task.overshoot_allowance")
     _positive(task.target_tolerance, "task.target_tolerance")
+    _require(task.target_tolerance < length, "task.target_tolerance",
+             f"must be below the opening's length {length:.4g} m (got "
+             f"{task.target_tolerance})")
+    _require(task.target_tolerance < math.dist(task.start, task.target),
+             "task.target_tolerance",
+             "must be below the start's distance from the target")
     _positive(task.time_limit, "task.time_limit")
+    _require(task.time_limit <= MAX_TIME_LIMIT, "task.time_limit",
+             f"must be at most {MAX_TIME_LIMIT} s (got {task.time_limit})")
+    _require(_ticks(task.time_limit, time_step) is not None,
+             "task.time_limit",
+             f"must be a whole number of ticks of time_step {time_step} s "
+             f"(got {task.time_limit})")
     _positive(task.panel_mass, "task.panel_mass")
     _positive(task.tracking_kp, "task.tracking_kp")
     _non_negative(task.tracking_kd, "task.tracking_kd")
+    # The discrete tracking loop (semi-implicit Euler plant, gains on the
+    # sampled state) stays stable with margin when its natural frequency
+    # and damping rate are well below the tick rate.
+    _require(task.tracking_kp * time_step ** 2 <= 0.25, "task.tracking_kp",
+             f"too stiff for time_step {time_step} s: kp h^2 must be "
+             f"<= 0.25 (got {task.tracking_kp * time_step ** 2:.3g})")
+    _require(task.tracking_kd * time_step <= 0.5, "task.tracking_kd",
+             f"too high for time_step {time_step} s: kd h must be <= 0.5 "
+             f"(got {task.tracking_kd * time_step:.3g})")
     if isinstance(task, ArmTaskConfig):
-        _require(len(task.panel_size) == 3, "task.panel_size",
-                 "must be [thickness, width, height]")
+        _vector(task.panel_size, 3, "task.panel_size")
         for index, value in enumerate(task.panel_size):
             _positive(value, f"task.panel_size[{index}]")
+        _require(isinstance(task.arm_model, str) and task.arm_model != "",
+                 "task.arm_model", "must be a package:// URL or a file")
+        if not task.arm_model.startswith("package://"):
+            _require(Path(task.arm_model).is_file(), "task.arm_model",
+                     f"file {task.arm_model!r} does not exist")
         _choice(task.ik, ARM_IK_METHODS, "task.ik")
 
 
@@ -426,25 +571,16 @@ def _validate_operator(operator: OperatorConfig) -> None:
                  "noise_coefficient", "noise_floor", "aim_error",
                  "fitts_intercept", "fitts_slope"):
         _non_negative(getattr(operator, name), f"operator.{name}")
+    _require(operator.feedback_delay <= MAX_FEEDBACK_DELAY,
+             "operator.feedback_delay",
+             f"must be at most {MAX_FEEDBACK_DELAY} s (got "
+             f"{operator.feedback_delay})")
+    _require(operator.aim_error <= 1, "operator.aim_error",
+             f"is a fraction of the movement, at most 1 (got "
+             f"{operator.aim_error})")
 
 
-def validate(scenario: Scenario) -> None:
-    """Checks every field for type, range and consistency.
-
-    Raises:
-        ConfigError: naming the first offending field.
-    """
-    _require(isinstance(scenario.seed, int) and scenario.seed >= 0, "seed",
-             f"must be a non-negative integer (got {scenario.seed!r})")
-    _require(isinstance(scenario.episodes, int) and scenario.episodes >= 1,
-             "episodes",
-             f"must be an integer >= 1 (got {scenario.episodes!r})")
-    _positive(scenario.time_step, "time_step")
-    _require(scenario.time_step <= 0.01, "time_step",
-             f"must be at most 0.01 s (got {scenario.time_step})")
-    _validate_task(scenario.task)
-    _validate_operator(scenario.operator)
-
+def _validate_admittance(scenario: Scenario) -> None:
     admittance = scenario.admittance
     _positive(admittance.mass, "admittance.mass")
     _positive(admittance.damping, "admittance.damping")
@@ -453,34 +589,53 @@ def validate(scenario: Scenario) -> None:
             "admittance.role_law")
     _choice(admittance.literal_robot_force, ["measured_human_force"],
             "admittance.literal_robot_force")
-
-    fuzzy = scenario.fuzzy
-    _require(isinstance(fuzzy.sets_per_signal, int)
-             and fuzzy.sets_per_signal >= 2, "fuzzy.sets_per_signal",
-             f"must be an integer >= 2 (got {fuzzy.sets_per_signal!r})")
-    for name in ("force_range", "force_rate_range", "position_range",
-                 "acceleration_range"):
-        _range(getattr(fuzzy, name), f"fuzzy.{name}")
-
+    for name in ("max_force", "max_acceleration", "max_speed",
+                 "max_saturation_time"):
+        _positive(getattr(admittance, name), f"admittance.{name}")
+    # The force sensor reads the hand's inertia too (f = f_muscle - m_h a);
+    # the admittance feeds that back as a = f / (alpha_1 M_d) one tick
+    # later, which oscillates and grows at the tick rate unless
+    # m_h / (alpha_1 M_d) < 1 (the literal law feeds (2 - alpha_1) f_h).
     learning = scenario.learning
-    _require(len(learning.actions) >= 1, "learning.actions",
+    alpha = (learning.fixed_role if learning.mode == "fixed"
+             else min(learning.actions))
+    gain = (1 / alpha if admittance.role_law == "force_scaling"
+            else 2 - alpha)
+    _require(scenario.operator.hand_mass * gain < admittance.mass,
+             "admittance.mass",
+             f"must exceed operator.hand_mass x {gain:.3g} = "
+             f"{scenario.operator.hand_mass * gain:.4g} kg (the force "
+             f"sensor's inertial feedback at the smallest alpha_1 "
+             f"{alpha}); got {admittance.mass}")
+
+
+def _validate_learning(scenario: Scenario) -> None:
+    learning = scenario.learning
+    _choice(learning.mode, ["learn", "frozen", "fixed"], "learning.mode")
+    _require(isinstance(learning.actions, (list, tuple))
+             and len(learning.actions) >= 1, "learning.actions",
              "must list at least one role value")
     for index, action in enumerate(learning.actions):
-        _finite(action, f"learning.actions[{index}]")
-        _require(0 < action <= 1, f"learning.actions[{index}]",
-                 f"a role alpha_1 must lie in (0, 1] (got {action})")
+        _role(action, f"learning.actions[{index}]")
     _require(len(set(learning.actions)) == len(learning.actions),
-             "learning.actions", "must not repeat a value")
-    _require(learning.initial_role in learning.actions,
-             "learning.initial_role",
-             f"must be one of learning.actions (got {learning.initial_role})")
+             "learning.actions", f"must not repeat a value (got "
+             f"{learning.actions})")
+    # The allocator starts from initial_role; the fixed baseline holds
+    # fixed_role, which must be one of the actions too when it is used.
+    names = ["initial_role"] + ["fixed_role"] * (learning.mode == "fixed")
+    _role(learning.fixed_role, "learning.fixed_role")
+    for name in names:
+        value = getattr(learning, name)
+        _role(value, f"learning.{name}")
+        _require(value in learning.actions, f"learning.{name}",
+                 f"must be one of learning.actions {learning.actions} "
+                 f"(got {value})")
     _fraction(learning.learning_rate, "learning.learning_rate")
     _require(learning.learning_rate > 0, "learning.learning_rate",
              "must be > 0")
     _fraction(learning.discount, "learning.discount")
     _positive(learning.period, "learning.period")
-    ratio = learning.period / scenario.time_step
-    _require(abs(ratio - round(ratio)) < 1e-9 and round(ratio) >= 1,
+    _require(_ticks(learning.period, scenario.time_step) not in (None, 0),
              "learning.period",
              f"must be a whole multiple of time_step ({scenario.time_step} s;"
              f" got {learning.period} s)")
@@ -491,12 +646,26 @@ def validate(scenario: Scenario) -> None:
     _choice(learning.exploration, ["greedy", "epsilon_greedy"],
             "learning.exploration")
     _fraction(learning.epsilon, "learning.epsilon")
-    _choice(learning.mode, ["learn", "frozen", "fixed"], "learning.mode")
-    _finite(learning.fixed_role, "learning.fixed_role")
-    _require(0 < learning.fixed_role <= 1, "learning.fixed_role",
-             f"must lie in (0, 1] (got {learning.fixed_role})")
 
-    metrics = scenario.metrics
+
+def _validate_fuzzy(fuzzy: FuzzyConfig) -> None:
+    _integer(fuzzy.sets_per_signal, "fuzzy.sets_per_signal", 2)
+    _require(fuzzy.sets_per_signal <= MAX_SETS_PER_SIGNAL,
+             "fuzzy.sets_per_signal",
+             f"must be at most {MAX_SETS_PER_SIGNAL} (Q has sets^4 rows; "
+             f"got {fuzzy.sets_per_signal})")
+    for name in ("force_range", "force_rate_range", "position_range",
+                 "acceleration_range"):
+        _range(getattr(fuzzy, name), f"fuzzy.{name}")
+    # |f_h|, the distance and |xdd_d| are magnitudes: their ranges must
+    # reach above zero.
+    for name in ("force_range", "position_range", "acceleration_range"):
+        _require(getattr(fuzzy, name)[1] > 0, f"fuzzy.{name}",
+                 f"covers a magnitude: high must be > 0 (got "
+                 f"{getattr(fuzzy, name)})")
+
+
+def _validate_metrics(metrics: MetricsConfig) -> None:
     _fraction(metrics.w1, "metrics.w1")
     _fraction(metrics.w2, "metrics.w2")
     _require(abs(metrics.w1 + metrics.w2 - 1) < 1e-9, "metrics.w1",
@@ -507,7 +676,32 @@ def validate(scenario: Scenario) -> None:
     _choice(metrics.jerk_signal, ["commanded", "measured"],
             "metrics.jerk_signal")
 
+
+def validate(scenario: Scenario) -> None:
+    """Checks every field for type, range and consistency.
+
+    Raises:
+        ConfigError: naming the first offending field.
+    """
+    _integer(scenario.seed, "seed", 0)
+    _require(scenario.seed < 2 ** 63, "seed", "must be below 2^63")
+    _integer(scenario.episodes, "episodes", 1)
+    _finite(scenario.time_step, "time_step")
+    _require(MIN_TIME_STEP <= scenario.time_step <= MAX_TIME_STEP,
+             "time_step", f"must lie in [{MIN_TIME_STEP}, {MAX_TIME_STEP}] s "
+             f"(got {scenario.time_step})")
+    _validate_task(scenario.task, scenario.time_step)
+    _validate_operator(scenario.operator)
+    _validate_learning(scenario)
+    _validate_admittance(scenario)
+    _validate_fuzzy(scenario.fuzzy)
+    _validate_metrics(scenario.metrics)
+
     visualization = scenario.visualization
+    _flag(visualization.record, "visualization.record")
+    _require(isinstance(visualization.record_episode, int)
+             and not isinstance(visualization.record_episode, bool),
+             "visualization.record_episode", "must be an integer")
     _require(-scenario.episodes <= visualization.record_episode
              < scenario.episodes, "visualization.record_episode",
              f"must index one of the {scenario.episodes} episodes "

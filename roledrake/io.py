@@ -9,9 +9,10 @@ from typing import Union
 
 
 def atomic_write_bytes(path: Union[str, Path], data: bytes) -> Path:
-    """Writes ``data`` to a temporary file beside ``path``, fsyncs it and
-    renames it over ``path``: a reader sees the old file or the new one,
-    never a half-written one."""
+    """Writes ``data`` to a temporary file beside ``path``, fsyncs it,
+    renames it over ``path`` and fsyncs the folder: a reader sees the old
+    file or the new one, never a half-written one, and after a crash or a
+    kill the old file is still there if the new one is not."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     handle, temporary = tempfile.mkstemp(dir=path.parent,
@@ -27,7 +28,17 @@ def atomic_write_bytes(path: Union[str, Path], data: bytes) -> Path:
     except BaseException:
         os.unlink(temporary)
         raise
+    _fsync_folder(path.parent)
     return path
+
+
+def _fsync_folder(folder: Path) -> None:
+    """Makes a rename in ``folder`` durable."""
+    handle = os.open(folder, os.O_RDONLY)
+    try:
+        os.fsync(handle)
+    finally:
+        os.close(handle)
 
 
 def _umask() -> int:

@@ -5,18 +5,26 @@ when the panel reference point is within tolerance of the target or at the
 time limit. The diagram is built once; between episodes the context is reset
 and the allocator's Q-table carried over (rebuilding would leak memory in
 drake 1.51 and cost time).
+
+An episode also ends early, with a ``status`` that says why, when a signal
+stops being finite or the admittance loop diverges (``docs/reliability.md``):
+the Simulator monitor checks the diagram's discrete state once per tick (every
+signal of the loop is state or computed from it within the tick), the
+admittance and the allocator refuse bad inputs themselves, and the Q-table
+carried over is always the last finite one.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 from typing import Callable, Dict, List, Optional
 
 import numpy as np
 from pydrake.common import RandomGenerator
 from pydrake.geometry import Meshcat
-from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import EventStatus
+from pydrake.systems.analysis import Simulator, SimulatorStatus
+from pydrake.systems.framework import EventStatus, PortDataType
 
 from roledrake.config import Scenario
 from roledrake.diagram import CooperationDiagram, make_diagram
@@ -33,6 +41,10 @@ class EpisodeResult:
     ``max_tracking_error`` (m) is the largest distance between the panel
     and the admittance command over the 100 Hz samples.
 
+    ``status`` says how the episode ended: "reached", "time limit",
+    "non-finite: <system>.<input port> ..." or "diverged: ..." (and
+    "unsafe: ..." / "invalid: ..." for a role or state index out of range).
+
     ``series`` holds ``time`` (s), ``alpha``, ``f_h`` (N), ``position`` (m),
     ``desired_position`` (m) and ``jerk`` (m/s^3), one row per sample.
     """
@@ -47,6 +59,7 @@ class EpisodeResult:
     mean_alpha: float
     ticks: int
     max_tracking_error: float
+    status: str
     series: Dict[str, np.ndarray] = dataclasses.field(repr=False)
 
     def summary(self) -> Dict[str, float]:
@@ -59,6 +72,88 @@ class EpisodeResult:
 def episode_seed(seed: int, episode: int) -> int:
     """Seed of one episode's random sources, derived from the run seed."""
     return int(np.random.SeedSequence([seed, episode]).generate_state(1)[0])
+
+
+STATUS_REACHED = "reached"
+STATUS_TIME_LIMIT = "time limit"
+_TARGET_REACHED = "target reached"
+
+
+class NonFiniteWatch:
+    """Finds a non-finite value in a diagram's discrete state, cheaply.
+
+    :meth:`state_is_finite` costs one vectorised pass per call (about 3 us
+    for the 1-DOF loop): it copies every discrete state group (by reference
+    views taken once) into one buffer and dots it with zeros, which gives
+    NaN exactly when a value is NaN or infinite. Only when that fails does
+    :meth:`describe` look for the culprit, by evaluating input ports.
+
+    Args:
+        system: the built diagram and its parts.
+        root_context: the context the simulator advances.
+        skip: (system, state group index) pairs not to watch per tick.
+    """
+
+    def __init__(self, system: CooperationDiagram, root_context,
+                 skip=()):
+        self._diagram = system.diagram
+        self._root = root_context
+        self.watched = [system.human, system.admittance, system.features,
+                        system.encoder, system.allocator, system.metrics]
+        views = []
+        for subsystem in self._diagram.GetSystems():
+            context = subsystem.GetMyContextFromRoot(root_context)
+            for group in range(context.num_discrete_state_groups()):
+                if (subsystem, group) not in skip:
+                    views.append(context.get_discrete_state(group)
+                                 .get_value())
+        self._views = views
+        self._buffer = np.empty(sum(view.size for view in views))
+        self._zeros = np.zeros(self._buffer.size)
+
+    def state_is_finite(self) -> bool:
+        """True if no watched state value is NaN or infinite."""
+        np.concatenate(self._views, out=self._buffer)
+        return not math.isnan(float(self._buffer @ self._zeros))
+
+    def describe(self) -> Optional[str]:
+        """"non-finite: ..." naming the culprits, or None if none is found.
+
+        A roledrake system whose state is not finite is named with its
+        non-finite input ports ("admittance.f_h"), or "<system> state" when
+        its inputs are finite; any other system by its state. Without a bad
+        state, the roledrake systems' non-finite input ports are named.
+        """
+        names = []
+        for subsystem in self._diagram.GetSystems():
+            context = subsystem.GetMyContextFromRoot(self._root)
+            finite = all(np.isfinite(context.get_discrete_state(group)
+                                     .get_value()).all() for group in
+                         range(context.num_discrete_state_groups()))
+            if not finite:
+                ports = (self._bad_inputs(subsystem)
+                         if subsystem in self.watched else [])
+                names += ports or [f"{subsystem.get_name()} state"]
+        if not names:
+            for subsystem in self.watched:
+                names += self._bad_inputs(subsystem)
+        unique = list(dict.fromkeys(names))
+        return "non-finite: " + ", ".join(unique) if unique else None
+
+    def _bad_inputs(self, subsystem) -> List[str]:
+        context = subsystem.GetMyContextFromRoot(self._root)
+        names = []
+        for index in range(subsystem.num_input_ports()):
+            port = subsystem.get_input_port(index)
+            if port.get_data_type() != PortDataType.kVectorValued:
+                continue
+            try:
+                value = port.Eval(context)
+            except Exception:  # unconnected, or its source raises on NaN
+                continue
+            if not np.isfinite(value).all():
+                names.append(f"{subsystem.get_name()}.{port.get_name()}")
+        return names
 
 
 class EpisodeRunner:
@@ -87,12 +182,24 @@ class EpisodeRunner:
             self.system.allocator.set_q_table(self._allocator_context,
                                               q_table)
             self.q_table = np.array(q_table, dtype=float)
+        # The allocator guards Q itself; the runner checks it per episode.
+        allocator = self.system.allocator
+        self.watch = NonFiniteWatch(self.system, root, skip={
+            (allocator, int(allocator.q_table_state_index))})
         self.simulator.set_monitor(self._monitor)
+        self._episode: Optional[int] = None
+        self._status: Optional[str] = None
+        self._recording = False
 
     def _monitor(self, root_context):
+        if not self.watch.state_is_finite():
+            return EventStatus.ReachedTermination(
+                self.system.diagram,
+                f"{self.watch.describe()} at t = "
+                f"{root_context.get_time():.3f} s")
         if self.system.metrics.reached(self._metrics_context):
             return EventStatus.ReachedTermination(self.system.diagram,
-                                                  "target reached")
+                                                  _TARGET_REACHED)
         return EventStatus.DidNothing()
 
     def _reset(self, episode: int) -> None:
@@ -114,34 +221,85 @@ class EpisodeRunner:
             episode: index of the episode (selects its random seed).
             record: record this episode into the Meshcat animation.
         """
+        self.start_episode(episode, record)
+        self.advance_to(self.scenario.task.time_limit)
+        return self.finish_episode()
+
+    def start_episode(self, episode: int, record: bool = False) -> None:
+        """Resets the diagram for ``episode``; then :meth:`advance_to` and
+        :meth:`finish_episode` (what :meth:`run_episode` does in one)."""
         self._reset(episode)
         visualizer = self.system.visualizer
         if record:
             if visualizer is None:
                 raise ValueError("record=True needs a runner with meshcat")
             visualizer.start_recording()
+        self._episode, self._status, self._recording = episode, None, record
         self.simulator.Initialize()
-        self.simulator.AdvanceTo(self.scenario.task.time_limit)
-        if record:
-            visualizer.stop_recording()
+
+    def advance_to(self, time: float) -> bool:
+        """Simulates the episode up to ``time`` (s, at most the time
+        limit); True once the episode has ended (see ``status``)."""
+        if self._status is not None:
+            return True
+        limit = self.scenario.task.time_limit
+        try:
+            status = self.simulator.AdvanceTo(min(time, limit))
+        except Exception:
+            # A system raised on a bad value before the monitor saw it (the
+            # fuzzy encoder cannot index a NaN): name it, or re-raise.
+            culprit = self.watch.describe()
+            if culprit is None:
+                raise
+            self._status = (f"{culprit} at t = "
+                            f"{self.simulator.get_context().get_time():.3f}"
+                            f" s")
+            return True
+        if status.reason() == (
+                SimulatorStatus.ReturnReason.kReachedTerminationCondition):
+            message = status.message()
+            self._status = (STATUS_REACHED if message == _TARGET_REACHED
+                            else message)
+        elif self.simulator.get_context().get_time() >= limit:
+            self._status = STATUS_TIME_LIMIT
+        return self._status is not None
+
+    @property
+    def status(self) -> Optional[str]:
+        """How the current episode ended; None while it runs."""
+        return self._status
+
+    def finish_episode(self) -> EpisodeResult:
+        """The figures of the episode started last; keeps its Q-table for
+        the next one if it is finite (else the last finite one stays)."""
+        if self._recording:
+            self.system.visualizer.stop_recording()
+            self._recording = False
         context = self.simulator.get_context()
-        self.q_table = self.system.allocator.get_q_table(
-            self._allocator_context)
+        q_table = self.system.allocator.get_q_table(self._allocator_context)
+        status = self._status or "stopped early"
+        if np.isfinite(q_table).all():
+            self.q_table = q_table
+        elif not status.startswith("non-finite"):
+            status = "non-finite: role_allocator Q-table"
         totals = dict(zip(TOTAL_NAMES, self.system.metrics.GetOutputPort(
             "totals").Eval(self._metrics_context)))
         series = self._series(context)
         reached = bool(totals["reached"] > 0.5)
+        samples = series["time"].size
         return EpisodeResult(
-            episode=episode, thf=float(totals["thf"]),
+            episode=self._episode, thf=float(totals["thf"]),
             tjerk=float(totals["tjerk"]), oes=float(totals["oes"]),
             completion_time=(float(context.get_time()) if reached
                              else float("nan")),
             reached=reached, violations=int(totals["violations"]),
-            mean_alpha=float(np.mean(series["alpha"])),
+            mean_alpha=(float(np.mean(series["alpha"])) if samples
+                        else math.nan),
             ticks=int(totals["ticks"]),
-            max_tracking_error=float(np.max(np.linalg.norm(
-                series["position"] - series["desired_position"], axis=1))),
-            series=series)
+            max_tracking_error=(float(np.max(np.linalg.norm(
+                series["position"] - series["desired_position"], axis=1)))
+                if samples else math.nan),
+            status=status, series=series)
 
     def _series(self, context) -> Dict[str, np.ndarray]:
         n = self.system.station.dim
@@ -158,9 +316,11 @@ class EpisodeRunner:
         }
 
     def run(self, episodes: Optional[int] = None,
-            progress: Optional[Callable[[EpisodeResult], None]] = None
-            ) -> List[EpisodeResult]:
-        """Runs ``episodes`` installations (default: the scenario's).
+            progress: Optional[Callable[[EpisodeResult], None]] = None,
+            start: int = 0) -> List[EpisodeResult]:
+        """Runs installations ``start`` .. ``episodes`` - 1 (default: all
+        of the scenario's); ``start`` > 0 resumes a run whose Q-table the
+        runner was given.
 
         The episode chosen by ``visualization.record_episode`` is recorded
         when the runner has a Meshcat and recording is enabled.
@@ -170,7 +330,7 @@ class EpisodeRunner:
         record = (self.meshcat is not None
                   and self.scenario.visualization.record)
         results = []
-        for episode in range(count):
+        for episode in range(start, count):
             result = self.run_episode(episode,
                                       record=record and episode == recorded)
             results.append(result)

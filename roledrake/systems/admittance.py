@@ -11,16 +11,24 @@ f_h + (1 - alpha_1) f_r with f_r from the ``f_r`` input port.
 
 Each axis is integrated exactly for an input held over the tick (zero-order
 hold), so the step response matches the continuous closed form at the ticks.
+
+Safety (``docs/reliability.md``): the driving force, the acceleration and the
+speed of the commanded motion are clipped to the configured limits inside the
+update; an episode is stopped (the update returns ``ReachedTermination``) when
+an input is not finite, when alpha_1 leaves [MIN_HUMAN_ROLE, 1], or when the
+limits have bound for ``max_saturation_time`` net (a diverging loop).
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from pydrake.systems.analysis import DiscreteTimeApproximation
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import BasicVector, EventStatus, LeafSystem
 from pydrake.systems.primitives import LinearSystem
 
-from roledrake.config import AdmittanceConfig
+from roledrake.config import MIN_HUMAN_ROLE, AdmittanceConfig
 
 ROLE_LAWS = ("force_scaling", "literal")
 
@@ -49,8 +57,11 @@ class AdmittanceController(LeafSystem):
         jerk: (xdd_d[k] - xdd_d[k-1]) / time_step (n) m/s^3.
         robot_force: the force the robot adds, f_r (n) N.
 
+    State: [x_d, xd_d, xdd_d, jerk] (each n) and the net saturated time
+    (s, see :class:`roledrake.config.AdmittanceConfig`).
+
     Args:
-        config: M_d (kg), D_d (N s/m), K_d (N/m), the role law.
+        config: M_d (kg), D_d (N s/m), K_d (N/m), the role law, the limits.
         initial_position: x_d at t = 0 and the spring anchor x_anchor (m).
         time_step: control period (s).
     """
@@ -71,14 +82,18 @@ class AdmittanceController(LeafSystem):
         self._h = time_step
         self._A, self._B = zero_order_hold(config.mass, config.damping,
                                            config.stiffness, time_step)
+        self._max_force = config.max_force
+        self._max_acceleration = config.max_acceleration
+        self._max_speed = config.max_speed
+        self._max_saturation = config.max_saturation_time
 
         self._f_h = self.DeclareVectorInputPort("f_h", n)
         self._alpha = self.DeclareVectorInputPort("alpha", 1)
         self._f_r = (self.DeclareVectorInputPort("f_r", n)
                      if self._law == "literal" else None)
-        # State: [x_d, xd_d, xdd_d, jerk], each n.
+        # State: [x_d, xd_d, xdd_d, jerk] (each n), saturated time.
         self._state = self.DeclareDiscreteState(
-            np.concatenate([x0, np.zeros(3 * n)]))
+            np.concatenate([x0, np.zeros(3 * n + 1)]))
         self.DeclarePeriodicDiscreteUpdateEvent(time_step, 0.0, self._update)
         ticket = {self.discrete_state_ticket(self._state)}
         self.DeclareVectorOutputPort(
@@ -111,19 +126,73 @@ class AdmittanceController(LeafSystem):
         return self._f_h.Eval(context), self._alpha.Eval(context)[0], f_r
 
     def _update(self, context, discrete_state):
-        n = self._n
+        n, h = self._n, self._h
         state = context.get_discrete_state(self._state).get_value()
         x, v, a_last = state[:n], state[n:2 * n], state[2 * n:3 * n]
-        u = self.driving_force(*self._inputs(context))
+        f_h, alpha, f_r = self._inputs(context)
+        if not MIN_HUMAN_ROLE <= alpha <= 1.0:  # also refuses NaN
+            return self._refuse(context, "alpha", alpha)
+        u = self.driving_force(f_h, alpha, f_r)
+        # |u|^2 is NaN or inf when an input is; compare squares (cheap).
+        force_squared = float(u @ u)
+        saturated = not force_squared <= self._max_force ** 2
+        if saturated:
+            if not np.isfinite(u).all():
+                port = "f_h" if not np.isfinite(f_h).all() else "f_r"
+                return self._refuse(context, port, None)
+            u = u * (self._max_force / math.sqrt(force_squared))
         # Anchor the spring: integrate the offset from x_anchor.
         offset = x - self._anchor
         a = (u - self._damping * v - self._stiffness * offset) / self._mass
         A, B = self._A, self._B
         offset_next = A[0, 0] * offset + A[0, 1] * v + B[0] * u
         v_next = A[1, 0] * offset + A[1, 1] * v + B[1] * u
-        jerk = (a - a_last) / self._h
+        if (not a @ a <= self._max_acceleration ** 2
+                or not v_next @ v_next <= self._max_speed ** 2):
+            saturated = True
+            a, v_next, offset_next = self._limited_step(a, v, offset)
+        jerk = (a - a_last) / h
+        saturation = state[4 * n]
+        saturation = saturation + h if saturated else max(saturation - h,
+                                                          0.0)
         discrete_state.set_value(self._state, np.concatenate(
-            [self._anchor + offset_next, v_next, a, jerk]))
+            [self._anchor + offset_next, v_next, a, jerk, [saturation]]))
+        if saturation > self._max_saturation:
+            return EventStatus.ReachedTermination(
+                self, f"diverged: admittance at its limits for "
+                      f"{self._max_saturation} s (max_force "
+                      f"{self._max_force} N, max_acceleration "
+                      f"{self._max_acceleration} m/s^2, max_speed "
+                      f"{self._max_speed} m/s)")
+        return None
+
+    def _limited_step(self, a, v, offset):
+        """One tick at constant acceleration with |a| and |v| clipped.
+
+        Returns:
+            (a, v_next, offset_next): the acceleration applied over the
+            tick (m/s^2), the speed (m/s) and offset (m) at its end.
+        """
+        h = self._h
+        magnitude = math.sqrt(float(a @ a))
+        if magnitude > self._max_acceleration:
+            a = a * (self._max_acceleration / magnitude)
+        v_next = v + a * h
+        speed = math.sqrt(float(v_next @ v_next))
+        if speed > self._max_speed:
+            v_next = v_next * (self._max_speed / speed)
+            a = (v_next - v) / h
+        return a, v_next, offset + 0.5 * (v + v_next) * h
+
+    def _refuse(self, context, port: str, value) -> EventStatus:
+        """Stops the episode, state unchanged, naming the bad input."""
+        if value is not None and math.isfinite(value):
+            reason = (f"unsafe: admittance.{port} = {value} outside "
+                      f"[{MIN_HUMAN_ROLE}, 1]")
+        else:
+            reason = f"non-finite: admittance.{port}"
+        return EventStatus.ReachedTermination(
+            self, f"{reason} at t = {context.get_time():.3f} s")
 
     def _calc_motion(self, context, output: BasicVector):
         output.SetFromVector(

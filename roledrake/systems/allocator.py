@@ -10,10 +10,12 @@ episodes when the runner carries it over (:meth:`get_q_table` /
 
 from __future__ import annotations
 
-import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+import math
 
-from roledrake.config import LearningConfig
+import numpy as np
+from pydrake.systems.framework import BasicVector, EventStatus, LeafSystem
+
+from roledrake.config import MIN_HUMAN_ROLE, LearningConfig
 
 MODES = ("learn", "frozen", "fixed")
 
@@ -67,6 +69,10 @@ class QLearningRoleAllocator(LeafSystem):
         if config.mode not in MODES:
             raise ValueError(f"learning.mode: unknown {config.mode!r}")
         self._actions = np.asarray(config.actions, dtype=float)
+        roles = np.append(self._actions, config.fixed_role)
+        if not np.all((roles >= MIN_HUMAN_ROLE) & (roles <= 1.0)):
+            raise ValueError(f"learning.actions: every role alpha_1 must lie "
+                             f"in [{MIN_HUMAN_ROLE}, 1] (got {roles})")
         self._config = config
         self.num_states = num_states
         self._initial_action = int(np.flatnonzero(
@@ -94,6 +100,13 @@ class QLearningRoleAllocator(LeafSystem):
         """The role values alpha_1 the allocator chooses from."""
         return self._actions.copy()
 
+    @property
+    def q_table_state_index(self):
+        """Index of the discrete state group that holds Q (num_states x
+        num_actions, row-major); the allocator never writes a non-finite
+        value into it."""
+        return self._q
+
     def get_q_table(self, context) -> np.ndarray:
         """Copy of Q, shape (num_states, num_actions)."""
         return context.get_discrete_state(self._q).get_value().reshape(
@@ -110,31 +123,54 @@ class QLearningRoleAllocator(LeafSystem):
 
     def _step(self, context, discrete_state):
         episode = context.get_discrete_state(self._episode).get_value().copy()
-        s_next = int(round(self._state_in.Eval(context)[0]))
+        observed = self._state_in.Eval(context)[0]
         cost = self._cost_in.Eval(context)[0]
+        uniform = self._uniform_in.Eval(context)
+        for port, value in (("state", observed), ("cost", cost),
+                            ("uniform", uniform.sum())):
+            if not math.isfinite(value):
+                return self._refuse(context, f"non-finite: role_allocator."
+                                             f"{port}")
+        s_next = int(round(observed))
+        if not 0 <= s_next < self.num_states:
+            return self._refuse(context, f"invalid: role_allocator.state = "
+                                         f"{observed} outside 0..."
+                                         f"{self.num_states - 1}")
         if episode[_STARTED] < 0.5:
             # First step: s0 observed, the initial role a0 already acts.
             episode[_LAST_STATE], episode[_STARTED] = s_next, 1.0
             episode[_LAST_COST] = cost
             discrete_state.set_value(self._episode, episode)
-            return
+            return None
         n_actions = self._actions.size
         q = context.get_discrete_state(self._q).get_value()
         q_next = q[s_next * n_actions:(s_next + 1) * n_actions]
-        u_explore, u_pick = self._uniform_in.Eval(context)
+        u_explore, u_pick = uniform
         a_next = choose_action(q_next, u_explore, u_pick, self._epsilon)
+        assert 0 <= a_next < n_actions, a_next  # alpha_1 stays an action
         if self._config.mode == "learn":
             reward = -(cost - episode[_LAST_COST])
             s, a = int(episode[_LAST_STATE]), int(episode[_LAST_ACTION])
             target = td_target(reward, self._config.discount, q_next, a_next,
                                self._config.update_rule)
-            q = q.copy()
             index = s * n_actions + a
-            q[index] += self._config.learning_rate * (target - q[index])
+            value = q[index] + self._config.learning_rate * (
+                target - q[index])
+            if not math.isfinite(value):
+                return self._refuse(context, "non-finite: role_allocator Q "
+                                             "update")
+            q = q.copy()
+            q[index] = value
             discrete_state.set_value(self._q, q)
         episode[_LAST_STATE], episode[_LAST_ACTION] = s_next, a_next
         episode[_LAST_COST], episode[_ROLE] = cost, self._actions[a_next]
         discrete_state.set_value(self._episode, episode)
+        return None
+
+    def _refuse(self, context, reason: str) -> EventStatus:
+        """Stops the episode with Q and the role unchanged."""
+        return EventStatus.ReachedTermination(
+            self, f"{reason} at t = {context.get_time():.3f} s")
 
     def _calc_alpha(self, context, output: BasicVector):
         output.SetAtIndex(0, context.get_discrete_state(

@@ -1,0 +1,208 @@
+"""Learning that survives: the Q-table and run state in one checked file.
+
+File layout (format version 1; all integers little-endian)::
+
+    offset  size  content
+    0       8     magic b"RDCKPT\\r\\n" (a text-mode copy breaks it)
+    8       4     format version, uint32
+    12      8     manifest length m in bytes, uint64
+    20      8     Q-table length q in bytes, uint64
+    28      m     manifest: UTF-8 JSON {"episodes_done", "results",
+                  "scenario" (YAML text), "q_shape" [states, actions]}
+    28+m    q     Q-table, float64 little-endian, row-major
+    28+m+q  32    SHA-256 of every byte before it
+
+:func:`save_checkpoint` writes it atomically (:mod:`roledrake.io`: a
+temporary file beside it, fsync, rename, fsync of the folder), so a process
+killed mid-write leaves the previous checkpoint intact. :func:`load_checkpoint`
+refuses an empty, truncated, overlong, bit-flipped, foreign, wrong-version or
+wrong-shape file with a :class:`CheckpointError` naming the problem.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import struct
+from pathlib import Path
+from typing import Dict, List, Optional, Tuple, Union
+
+import numpy as np
+
+from roledrake.config import (ConfigError, Scenario, dump_scenario,
+                              load_scenario_text)
+from roledrake.io import atomic_write_bytes
+from roledrake.systems.fuzzy import FEATURE_NAMES
+
+MAGIC = b"RDCKPT\r\n"
+FORMAT_VERSION = 1
+_HEADER = struct.Struct("<8sIQQ")
+_DIGEST_SIZE = hashlib.sha256().digest_size
+_MANIFEST_KEYS = {"episodes_done", "results", "scenario", "q_shape"}
+# Fields a resumed run may change: how many episodes, and what to record.
+RESUMABLE_FIELDS = ("episodes", "visualization")
+
+
+class CheckpointError(ValueError):
+    """A checkpoint cannot be used; the message names the file and why."""
+
+
+@dataclasses.dataclass
+class RunState:
+    """What a run needs to continue: the scenario (YAML text), how many
+    episodes are done, their per-episode figures and the Q-table."""
+
+    scenario_yaml: str
+    episodes_done: int
+    results: List[Dict[str, object]]
+    q_table: np.ndarray
+
+
+def q_table_shape(scenario: Scenario) -> Tuple[int, int]:
+    """(fuzzy states, actions) of the scenario's Q-table."""
+    return (scenario.fuzzy.sets_per_signal ** len(FEATURE_NAMES),
+            len(scenario.learning.actions))
+
+
+def encode(state: RunState) -> bytes:
+    """The checkpoint file's bytes for ``state``."""
+    q_table = np.ascontiguousarray(state.q_table, dtype="<f8")
+    manifest = json.dumps({
+        "episodes_done": int(state.episodes_done),
+        "results": state.results,
+        "scenario": state.scenario_yaml,
+        "q_shape": list(q_table.shape),
+    }, sort_keys=True).encode("utf-8")
+    payload = q_table.tobytes()
+    body = (_HEADER.pack(MAGIC, FORMAT_VERSION, len(manifest), len(payload))
+            + manifest + payload)
+    return body + hashlib.sha256(body).digest()
+
+
+def decode(data: bytes, origin: str = "checkpoint") -> RunState:
+    """Reads :func:`encode`'s bytes back, checking everything.
+
+    Raises:
+        CheckpointError: naming ``origin`` and the problem.
+    """
+    def refuse(problem: str):
+        raise CheckpointError(f"{origin}: {problem}")
+
+    if not data:
+        refuse("is empty")
+    if data[:len(MAGIC)] != MAGIC[:len(data)]:
+        refuse("is not a roledrake checkpoint (bad magic bytes)")
+    if len(data) < _HEADER.size + _DIGEST_SIZE:
+        refuse(f"is truncated ({len(data)} bytes, shorter than a header)")
+    _, version, manifest_size, payload_size = _HEADER.unpack_from(data)
+    if version != FORMAT_VERSION:
+        refuse(f"has format version {version}; this roledrake reads "
+               f"version {FORMAT_VERSION}")
+    size = _HEADER.size + manifest_size + payload_size + _DIGEST_SIZE
+    if len(data) < size:
+        refuse(f"is truncated ({len(data)} of {size} bytes)")
+    if len(data) > size:
+        refuse(f"has {len(data) - size} bytes past its end (corrupt)")
+    body, digest = data[:-_DIGEST_SIZE], data[-_DIGEST_SIZE:]
+    if hashlib.sha256(body).digest() != digest:
+        refuse("checksum mismatch: the file is corrupt")
+    start = _HEADER.size
+    try:
+        manifest = json.loads(data[start:start + manifest_size])
+    except ValueError as error:
+        refuse(f"manifest is not valid JSON ({error})")
+    if not isinstance(manifest, dict) or set(manifest) != _MANIFEST_KEYS:
+        refuse(f"manifest must hold exactly {sorted(_MANIFEST_KEYS)}")
+    shape = tuple(manifest["q_shape"])
+    if len(shape) != 2 or 8 * shape[0] * shape[1] != payload_size:
+        refuse(f"Q-table of {payload_size} bytes does not have the shape "
+               f"{list(shape)} its manifest gives")
+    q_table = np.frombuffer(data, dtype="<f8", count=shape[0] * shape[1],
+                            offset=start + manifest_size).reshape(shape)
+    if not np.isfinite(q_table).all():
+        refuse("Q-table holds non-finite values")
+    try:
+        scenario = load_scenario_text(manifest["scenario"],
+                                      origin=f"{origin} scenario")
+    except ConfigError as error:
+        refuse(f"holds an invalid scenario ({error})")
+    if shape != q_table_shape(scenario):
+        refuse(f"Q-table shape {list(shape)} does not match its scenario's "
+               f"{list(q_table_shape(scenario))} (states x actions)")
+    done, results = manifest["episodes_done"], manifest["results"]
+    if not isinstance(results, list) or done != len(results):
+        refuse(f"says {done} episodes done but holds "
+               f"{len(results) if isinstance(results, list) else 0}")
+    return RunState(scenario_yaml=manifest["scenario"], episodes_done=done,
+                    results=results, q_table=q_table.astype(float))
+
+
+def save_checkpoint(path: Union[str, Path], state: RunState) -> Path:
+    """Writes ``state`` to ``path`` atomically (see the module doc)."""
+    return atomic_write_bytes(path, encode(state))
+
+
+def load_checkpoint(path: Union[str, Path],
+                    scenario: Optional[Scenario] = None) -> RunState:
+    """Reads and checks a checkpoint.
+
+    Args:
+        path: the file.
+        scenario: if given, the Q-table must have its states x actions.
+
+    Raises:
+        CheckpointError: the file is missing, unreadable or unusable.
+    """
+    path = Path(path)
+    origin = f"checkpoint {str(path)!r}"
+    if not path.exists():
+        raise CheckpointError(f"{origin}: does not exist")
+    if not path.is_file():
+        raise CheckpointError(f"{origin}: is not a file")
+    try:
+        data = path.read_bytes()
+    except OSError as error:
+        raise CheckpointError(f"{origin}: cannot be read "
+                              f"({error.strerror})") from None
+    state = decode(data, origin)
+    if scenario is not None and state.q_table.shape != q_table_shape(
+            scenario):
+        raise CheckpointError(
+            f"{origin}: Q-table shape {list(state.q_table.shape)} does not "
+            f"match the scenario's {list(q_table_shape(scenario))} "
+            f"(states x actions)")
+    return state
+
+
+def resume_mismatch(state: RunState, scenario: Scenario) -> Optional[str]:
+    """The first field other than :data:`RESUMABLE_FIELDS` in which
+    ``scenario`` differs from the checkpoint's, as a sentence; or None."""
+    saved_scenario = load_scenario_text(state.scenario_yaml)
+    saved_task = type(saved_scenario.task).__name__
+    if saved_task != type(scenario.task).__name__:
+        return (f"task is {type(scenario.task).__name__} here but "
+                f"{saved_task} in the checkpoint")
+    saved = dict(_flatten(dataclasses.asdict(saved_scenario)))
+    for field, value in _flatten(dataclasses.asdict(scenario)):
+        if field.split(".")[0] not in RESUMABLE_FIELDS and (
+                value != saved.get(field)):
+            return (f"{field} is {value!r} here but {saved.get(field)!r} "
+                    f"in the checkpoint")
+    return None
+
+
+def _flatten(data, prefix=""):
+    for key, value in data.items():
+        if isinstance(value, dict):
+            yield from _flatten(value, f"{prefix}{key}.")
+        else:
+            yield f"{prefix}{key}", value
+
+
+def run_state(scenario: Scenario, results, q_table: np.ndarray) -> RunState:
+    """The state of a run after ``results`` (EpisodeResults)."""
+    return RunState(scenario_yaml=dump_scenario(scenario),
+                    episodes_done=len(results),
+                    results=[result.summary() for result in results],
+                    q_table=np.asarray(q_table, dtype=float))

@@ -80,13 +80,16 @@ _TARGET_REACHED = "target reached"
 
 
 class NonFiniteWatch:
-    """Finds a non-finite value in a diagram's discrete state, cheaply.
+    """Finds a non-finite value reaching a roledrake system, cheaply.
 
-    :meth:`state_is_finite` costs one vectorised pass per call (about 3 us
-    for the 1-DOF loop): it copies every discrete state group (by reference
+    Every tick, :meth:`is_finite` copies every discrete state group (through
     views taken once) into one buffer and dots it with zeros, which gives
-    NaN exactly when a value is NaN or infinite. Only when that fails does
-    :meth:`describe` look for the culprit, by evaluating input ports.
+    NaN exactly when a value is NaN or infinite: every input that a system
+    stores or integrates lands there within the tick. Every learning period
+    it also reads the two inputs that no state holds: the panel state as
+    the metrics see it and the fuzzy encoder's signals (which cover the
+    features' panel state and acceleration). Only when a check fails does
+    :meth:`describe` look for the culprit.
 
     Args:
         system: the built diagram and its parts.
@@ -110,11 +113,25 @@ class NonFiniteWatch:
         self._views = views
         self._buffer = np.empty(sum(view.size for view in views))
         self._zeros = np.zeros(self._buffer.size)
+        self._panel = system.metrics.GetInputPort("panel_state")
+        self._metrics_context = system.metrics.GetMyContextFromRoot(
+            root_context)
+        self._signals = system.encoder.GetInputPort("signals")
+        self._encoder_context = system.encoder.GetMyContextFromRoot(
+            root_context)
+        self._period_ticks = round(system.scenario.learning.period
+                                   / system.scenario.time_step)
 
-    def state_is_finite(self) -> bool:
-        """True if no watched state value is NaN or infinite."""
+    def is_finite(self, tick: int) -> bool:
+        """True if nothing watched is NaN or infinite after ``tick``."""
         np.concatenate(self._views, out=self._buffer)
-        return not math.isnan(float(self._buffer @ self._zeros))
+        if math.isnan(self._buffer @ self._zeros):
+            return False
+        if tick % self._period_ticks:
+            return True
+        return bool(np.isfinite(self._panel.Eval(self._metrics_context)).all()
+                    and np.isfinite(self._signals.Eval(
+                        self._encoder_context)).all())
 
     def describe(self) -> Optional[str]:
         """"non-finite: ..." naming the culprits, or None if none is found.
@@ -190,9 +207,11 @@ class EpisodeRunner:
         self._episode: Optional[int] = None
         self._status: Optional[str] = None
         self._recording = False
+        self._tick = 0  # simulator steps in this episode
 
     def _monitor(self, root_context):
-        if not self.watch.state_is_finite():
+        self._tick += 1
+        if not self.watch.is_finite(self._tick):
             return EventStatus.ReachedTermination(
                 self.system.diagram,
                 f"{self.watch.describe()} at t = "
@@ -235,6 +254,7 @@ class EpisodeRunner:
                 raise ValueError("record=True needs a runner with meshcat")
             visualizer.start_recording()
         self._episode, self._status, self._recording = episode, None, record
+        self._tick = -1  # the monitor also runs at initialization
         self.simulator.Initialize()
 
     def advance_to(self, time: float) -> bool:
@@ -245,9 +265,10 @@ class EpisodeRunner:
         limit = self.scenario.task.time_limit
         try:
             status = self.simulator.AdvanceTo(min(time, limit))
-        except Exception:
+        except (Exception, SystemExit):  # drake's own checks exit
             # A system raised on a bad value before the monitor saw it (the
-            # fuzzy encoder cannot index a NaN): name it, or re-raise.
+            # fuzzy encoder cannot index a NaN, the plant refuses a
+            # non-finite state): name it, or re-raise.
             culprit = self.watch.describe()
             if culprit is None:
                 raise

@@ -86,6 +86,9 @@ class AdmittanceController(LeafSystem):
         self._max_acceleration = config.max_acceleration
         self._max_speed = config.max_speed
         self._max_saturation = config.max_saturation_time
+        self._max_force_squared = config.max_force ** 2
+        self._max_acceleration_squared = config.max_acceleration ** 2
+        self._max_speed_squared = config.max_speed ** 2
 
         self._f_h = self.DeclareVectorInputPort("f_h", n)
         self._alpha = self.DeclareVectorInputPort("alpha", 1)
@@ -134,8 +137,8 @@ class AdmittanceController(LeafSystem):
             return self._refuse(context, "alpha", alpha)
         u = self.driving_force(f_h, alpha, f_r)
         # |u|^2 is NaN or inf when an input is; compare squares (cheap).
-        force_squared = float(u @ u)
-        saturated = not force_squared <= self._max_force ** 2
+        force_squared = u @ u
+        saturated = not force_squared <= self._max_force_squared
         if saturated:
             if not np.isfinite(u).all():
                 port = "f_h" if not np.isfinite(f_h).all() else "f_r"
@@ -147,17 +150,17 @@ class AdmittanceController(LeafSystem):
         A, B = self._A, self._B
         offset_next = A[0, 0] * offset + A[0, 1] * v + B[0] * u
         v_next = A[1, 0] * offset + A[1, 1] * v + B[1] * u
-        if (not a @ a <= self._max_acceleration ** 2
-                or not v_next @ v_next <= self._max_speed ** 2):
+        if not (a @ a <= self._max_acceleration_squared
+                and v_next @ v_next <= self._max_speed_squared):
             saturated = True
             a, v_next, offset_next = self._limited_step(a, v, offset)
         jerk = (a - a_last) / h
-        saturation = state[4 * n]
-        saturation = saturation + h if saturated else max(saturation - h,
-                                                          0.0)
+        saturation = state[4 * n:]  # [net saturated time (s)]
+        if saturated or saturation[0] > 0.0:
+            saturation = [max(saturation[0] + (h if saturated else -h), 0.0)]
         discrete_state.set_value(self._state, np.concatenate(
-            [self._anchor + offset_next, v_next, a, jerk, [saturation]]))
-        if saturation > self._max_saturation:
+            [self._anchor + offset_next, v_next, a, jerk, saturation]))
+        if saturation[0] > self._max_saturation:
             return EventStatus.ReachedTermination(
                 self, f"diverged: admittance at its limits for "
                       f"{self._max_saturation} s (max_force "

@@ -1,0 +1,130 @@
+"""A NaN or inf reaching any roledrake system stops the episode within one
+read of it, naming the input, with the learning so far kept."""
+
+import numpy as np
+import pytest
+from pydrake.systems.framework import PortDataType
+
+from roledrake.config import load_scenario
+from roledrake.runner import EpisodeRunner
+
+FAULT_TIME = 0.1  # s
+TIME_LIMIT = 0.3  # s
+LITERAL = "admittance.role_law=literal"
+
+
+def _scenario(*overrides):
+    return load_scenario(task="one_dof", overrides=[
+        "episodes=2", f"task.time_limit={TIME_LIMIT}",
+        "visualization.record=false", *overrides])
+
+
+def _roledrake_inputs():
+    """(system name, port name, read period) of every vector input of the
+    roledrake systems in the loop (with the literal role law, which adds
+    the admittance's f_r)."""
+    runner = EpisodeRunner(_scenario(LITERAL))
+    period = runner.scenario.learning.period
+    inputs = []
+    for system in runner.watch.watched:
+        # features, encoder and allocator read their inputs every period;
+        # the others every tick, and they hold them in state, except the
+        # metrics' panel state (watched every period).
+        slow = system in (runner.system.features, runner.system.encoder,
+                          runner.system.allocator)
+        for index in range(system.num_input_ports()):
+            port = system.get_input_port(index)
+            if port.get_data_type() == PortDataType.kVectorValued:
+                unstored = (system is runner.system.metrics
+                            and port.get_name() == "panel_state")
+                every = (period if slow or unstored
+                         else runner.scenario.time_step)
+                inputs.append((system.get_name(), port.get_name(), every))
+    return inputs
+
+
+INPUTS = _roledrake_inputs()
+
+
+def _fix(runner, system_name, port_name, value):
+    system = runner.system.diagram.GetSubsystemByName(system_name)
+    port = system.GetInputPort(port_name)
+    context = system.GetMyMutableContextFromRoot(
+        runner.simulator.get_mutable_context())
+    port.FixValue(context, np.full(port.size(), value))
+
+
+def test_every_roledrake_input_is_covered():
+    names = {(system, port) for system, port, _ in INPUTS}
+    assert len(names) == 15
+    assert ("admittance", "f_h") in names
+    assert ("role_allocator", "state") in names
+
+
+@pytest.mark.parametrize("system_name, port_name, every", INPUTS,
+                         ids=[f"{s}.{p}" for s, p, _ in INPUTS])
+def test_nan_then_inf_on_an_input_stops_the_episode(system_name, port_name,
+                                                    every):
+    runner = EpisodeRunner(_scenario(*[LITERAL] * (port_name == "f_r")))
+    runner.start_episode(0)
+    assert not runner.advance_to(FAULT_TIME)
+    _fix(runner, system_name, port_name, np.nan)
+    assert runner.advance_to(TIME_LIMIT)
+    stopped = runner.simulator.get_context().get_time()
+    result = runner.finish_episode()
+    name = f"{system_name}.{port_name}"
+    assert result.status.startswith("non-finite: "), result.status
+    assert name in result.status
+    # Caught on the first tick that reads the bad value.
+    assert stopped <= FAULT_TIME + every + 1e-9, (stopped, result.status)
+    # The learning of the 0.1 s before the fault is kept, and finite.
+    assert np.isfinite(runner.q_table).all()
+    assert (runner.q_table != 0).any()
+    learned = runner.q_table.copy()
+
+    _fix(runner, system_name, port_name, np.inf)
+    result = runner.run_episode(1)
+    assert result.status.startswith("non-finite: ") and name in result.status
+    assert result.ticks <= round(every / runner.scenario.time_step) + 1
+    assert np.isfinite(runner.q_table).all()
+    # What the second episode learned before its fault, if anything, adds
+    # to the first's; nothing learned is lost.
+    unchanged = runner.q_table == learned
+    assert unchanged.sum() >= learned.size - result.ticks
+
+
+def test_a_diverging_plant_is_caught_and_q_is_not_poisoned():
+    runner = EpisodeRunner(_scenario())
+    runner.run_episode(0)
+    learned = runner.q_table.copy()
+    runner.start_episode(1)
+    runner.advance_to(FAULT_TIME)
+    plant = runner.system.station.plant
+    plant_context = plant.GetMyMutableContextFromRoot(
+        runner.simulator.get_mutable_context())
+    plant_context.get_mutable_discrete_state(0).SetAtIndex(1, np.inf)
+    runner.advance_to(TIME_LIMIT)
+    result = runner.finish_episode()
+    assert result.status.startswith("non-finite: ")
+    assert "plant state" in result.status
+    assert result.ticks <= round(FAULT_TIME / 0.001) + 1
+    assert np.isfinite(runner.q_table).all()
+    assert (runner.q_table != learned).any()   # learning of episode 1 kept
+
+
+def test_a_non_finite_q_table_is_not_carried_over():
+    runner = EpisodeRunner(_scenario())
+    runner.run_episode(0)
+    learned = runner.q_table.copy()
+    runner.start_episode(1)
+    runner.advance_to(FAULT_TIME)
+    allocator = runner.system.allocator
+    context = allocator.GetMyMutableContextFromRoot(
+        runner.simulator.get_mutable_context())
+    poisoned = learned.copy()
+    poisoned[0, 0] = np.nan
+    allocator.set_q_table(context, poisoned)
+    runner.advance_to(TIME_LIMIT)
+    result = runner.finish_episode()
+    assert result.status == "non-finite: role_allocator Q-table"
+    np.testing.assert_array_equal(runner.q_table, learned)

@@ -519,8 +519,9 @@ def _validate_task(task: TaskConfig, time_step: float) -> None:
         _require(inside, f"task.{name}",
                  "must lie inside the low-restricted area box")
     length = math.dist(task.entrance, task.target)
-    _require(length > 0, "task.target",
-             "must differ from task.entrance (the opening has a length)")
+    _require(task.target[0] > task.entrance[0], "task.target",
+             f"the opening runs along +x from task.entrance: target[0] must "
+             f"exceed entrance[0] {task.entrance[0]} (got {task.target[0]})")
     _positive(task.opening_half_width, "task.opening_half_width")
     _non_negative(task.overshoot_allowance, "task.overshoot_allowance")
     _positive(task.target_tolerance, "task.target_tolerance")

@@ -91,7 +91,8 @@ def test_wrong_version_and_wrong_shape_are_named(tmp_path):
     with pytest.raises(CheckpointError, match="format version 2"):
         decode(_resealed(encode(state), 2))
     path = save_checkpoint(tmp_path / "run.ckpt", state)
-    other = load_scenario(task="one_dof", overrides=["fuzzy.sets_per_signal=3"])
+    other = load_scenario(task="one_dof",
+                          overrides=["fuzzy.sets_per_signal=3"])
     with pytest.raises(CheckpointError, match=r"shape \[16, 6\].*\[81, 6\]"):
         load_checkpoint(path, other)
     bad = RunState(state.scenario_yaml, 2, state.results, np.zeros((16, 5)))

@@ -77,7 +77,7 @@ def test_a_diverging_loop_is_stopped_with_its_state_bounded():
 
 def test_a_force_within_the_limits_is_not_touched():
     status, states = _simulate(f_h=20.0, until=0.5)
-    x, v = states[-1, 0], states[-1, 1]
+    v = states[-1, 1]
     assert not status.message()
     # M xdd + D xd = 40 N from rest (see test_admittance): the closed form.
     t, tau = 0.5, 20.0 / 100.0

@@ -93,18 +93,36 @@ def test_nan_then_inf_on_an_input_stops_the_episode(system_name, port_name,
     assert unchanged.sum() >= learned.size - result.ticks
 
 
-def test_a_diverging_plant_is_caught_and_q_is_not_poisoned():
+def _second_episode_with(inject):
+    """Runs episode 0, then episode 1 with ``inject(runner)`` called at
+    FAULT_TIME; returns (runner, Q after episode 0, episode 1's result)."""
     runner = EpisodeRunner(_scenario())
     runner.run_episode(0)
     learned = runner.q_table.copy()
     runner.start_episode(1)
     runner.advance_to(FAULT_TIME)
-    plant = runner.system.station.plant
-    plant_context = plant.GetMyMutableContextFromRoot(
-        runner.simulator.get_mutable_context())
-    plant_context.get_mutable_discrete_state(0).SetAtIndex(1, np.inf)
+    inject(runner)
     runner.advance_to(TIME_LIMIT)
-    result = runner.finish_episode()
+    return runner, learned, runner.finish_episode()
+
+
+def _poison_plant(runner):
+    plant = runner.system.station.plant
+    plant.GetMyMutableContextFromRoot(runner.simulator.get_mutable_context(
+        )).get_mutable_discrete_state(0).SetAtIndex(1, np.inf)
+
+
+def _poison_q_table(runner):
+    allocator = runner.system.allocator
+    context = allocator.GetMyMutableContextFromRoot(
+        runner.simulator.get_mutable_context())
+    poisoned = allocator.get_q_table(context)
+    poisoned[0, 0] = np.nan
+    allocator.set_q_table(context, poisoned)
+
+
+def test_a_diverging_plant_is_caught_and_q_is_not_poisoned():
+    runner, learned, result = _second_episode_with(_poison_plant)
     assert result.status.startswith("non-finite: ")
     assert "plant state" in result.status
     assert result.ticks <= round(FAULT_TIME / 0.001) + 1
@@ -113,18 +131,6 @@ def test_a_diverging_plant_is_caught_and_q_is_not_poisoned():
 
 
 def test_a_non_finite_q_table_is_not_carried_over():
-    runner = EpisodeRunner(_scenario())
-    runner.run_episode(0)
-    learned = runner.q_table.copy()
-    runner.start_episode(1)
-    runner.advance_to(FAULT_TIME)
-    allocator = runner.system.allocator
-    context = allocator.GetMyMutableContextFromRoot(
-        runner.simulator.get_mutable_context())
-    poisoned = learned.copy()
-    poisoned[0, 0] = np.nan
-    allocator.set_q_table(context, poisoned)
-    runner.advance_to(TIME_LIMIT)
-    result = runner.finish_episode()
+    runner, learned, result = _second_episode_with(_poison_q_table)
     assert result.status == "non-finite: role_allocator Q-table"
     np.testing.assert_array_equal(runner.q_table, learned)

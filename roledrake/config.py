@@ -608,6 +608,13 @@ def _validate_admittance(scenario: Scenario) -> None:
              f"{scenario.operator.hand_mass * gain:.4g} kg (the force "
              f"sensor's inertial feedback at the smallest alpha_1 "
              f"{alpha}); got {admittance.mass}")
+    # The operator's force also acts on the panel itself, so the same
+    # inertial feedback runs through the plant with gain m_h / m_panel.
+    _require(scenario.operator.hand_mass < scenario.task.panel_mass,
+             "task.panel_mass",
+             f"must exceed operator.hand_mass {scenario.operator.hand_mass} "
+             f"kg (the force sensor's inertial feedback through the panel); "
+             f"got {scenario.task.panel_mass}")
 
 
 def _validate_learning(scenario: Scenario) -> None:

@@ -69,7 +69,9 @@ def valid_scenarios(draw):
         ["nominal", "hesitant", "aggressive", "noisy"]))
     operator.stiffness_transport = draw(_floats(10.0, 2000.0))
     operator.stiffness_precision = draw(_floats(10.0, 3000.0))
-    operator.hand_mass = draw(_floats(0.1, 0.95 * mass / gain))
+    # Both inertial-feedback bounds, with a margin of 2.
+    operator.hand_mass = draw(_floats(0.05, 0.5 * min(mass / gain,
+                                                      task.panel_mass)))
     operator.feedback_delay = draw(_floats(0.0, 0.5))
     operator.muscle_time_constant = draw(_floats(0.001, 0.2))
     operator.noise_coefficient = draw(_floats(0.0, 0.5))
@@ -196,6 +198,9 @@ MUTATIONS.update({
     "operator.hand_mass#heavy": (st.floats(1.0, 10.0).map(
         lambda factor: lambda s: factor * s.admittance.mass),
         "admittance.mass"),
+    "task.panel_mass#light": (st.floats(0.01, 1.0).map(
+        lambda factor: lambda s: factor * s.operator.hand_mass),
+        "task.panel_mass"),
     "fuzzy.sets_per_signal": (_constant(st.one_of(
         st.integers(max_value=1), st.integers(11, 1000),
         st.sampled_from([2.5, "5", True]))), "fuzzy.sets_per_signal"),
@@ -277,7 +282,7 @@ def test_every_invalid_scenario_is_refused_naming_its_field(case):
         raise AssertionError(f"accepted an invalid {field}")
 
 
-@settings(max_examples=40, deadline=None,
+@settings(max_examples=100, deadline=None,
           suppress_health_check=[HealthCheck.too_slow])
 @given(valid_scenarios())
 def test_every_valid_scenario_builds_and_simulates_finitely(scenario):

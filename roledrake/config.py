@@ -198,6 +198,10 @@ class LearningConfig:
     # "learn": update Q; "frozen": greedy on a fixed Q; "fixed": fixed_role.
     mode: str = "learn"
     fixed_role: float = 0.4
+    # "crisp": one Q row per strongest-set state (the paper's); "fuzzy":
+    # every firing rule weighted by its strength, continuous alpha_1
+    # (Glorennec & Jouffe 1997; roledrake.systems.fuzzy_allocator).
+    algorithm: str = "crisp"
 
 
 @dataclasses.dataclass
@@ -492,6 +496,7 @@ def validate(scenario: Scenario) -> None:
             "learning.exploration")
     _fraction(learning.epsilon, "learning.epsilon")
     _choice(learning.mode, ["learn", "frozen", "fixed"], "learning.mode")
+    _choice(learning.algorithm, ["crisp", "fuzzy"], "learning.algorithm")
     _finite(learning.fixed_role, "learning.fixed_role")
     _require(0 < learning.fixed_role <= 1, "learning.fixed_role",
              f"must lie in (0, 1] (got {learning.fixed_role})")

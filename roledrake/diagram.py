@@ -14,7 +14,7 @@ user can take the pieces they want into their own diagram.
 from __future__ import annotations
 
 import dataclasses
-from typing import Dict, Optional
+from typing import Dict, Optional, Union
 
 import numpy as np
 from pydrake.common import RandomDistribution
@@ -27,8 +27,10 @@ from pydrake.systems.primitives import (DiscreteDerivative, LogVectorOutput,
 from roledrake.config import Scenario
 from roledrake.station import Station, add_station
 from roledrake.systems import (AdmittanceController, CooperationFeatures,
-                               CooperationMetrics, FuzzyStateEncoder,
+                               CooperationMetrics,
+                               FuzzyQLearningRoleAllocator, FuzzyStateEncoder,
                                HumanForceModel, QLearningRoleAllocator)
+from roledrake.systems.fuzzy import FEATURE_NAMES
 from roledrake.task import TaskGeometry
 from roledrake.visualization import RunVisualizer, add_visualization
 
@@ -48,7 +50,7 @@ class CooperationDiagram:
     admittance: AdmittanceController
     features: CooperationFeatures
     encoder: FuzzyStateEncoder
-    allocator: QLearningRoleAllocator
+    allocator: Union[QLearningRoleAllocator, FuzzyQLearningRoleAllocator]
     metrics: CooperationMetrics
     logs: Dict[str, VectorLogSink]
     visualizer: Optional[RunVisualizer] = None
@@ -90,7 +92,8 @@ def add_admittance(builder: DiagramBuilder, scenario: Scenario,
 def add_role_allocator(builder: DiagramBuilder, scenario: Scenario,
                        station: Station, f_h_port, acceleration_port,
                        cost_port):
-    """Adds features, fuzzy encoder and Q-learning allocator.
+    """Adds features, fuzzy encoder and the Q-learning allocator
+    ``learning.algorithm`` names (crisp table or fuzzy rules).
 
     Returns:
         (features, encoder, allocator); connect ``allocator`` output
@@ -109,14 +112,21 @@ def add_role_allocator(builder: DiagramBuilder, scenario: Scenario,
          fuzzy.acceleration_range], fuzzy.sets_per_signal))
     builder.Connect(features.GetOutputPort("signals"),
                     encoder.GetInputPort("signals"))
-    allocator = builder.AddNamedSystem("role_allocator",
-                                       QLearningRoleAllocator(
-                                           scenario.learning,
-                                           encoder.num_states))
+    if scenario.learning.algorithm == "fuzzy":
+        allocator = builder.AddNamedSystem(
+            "role_allocator", FuzzyQLearningRoleAllocator(
+                scenario.learning, len(FEATURE_NAMES), fuzzy.sets_per_signal))
+        builder.Connect(encoder.GetOutputPort("memberships"),
+                        allocator.GetInputPort("memberships"))
+    else:
+        allocator = builder.AddNamedSystem(
+            "role_allocator", QLearningRoleAllocator(scenario.learning,
+                                                     encoder.num_states))
+        builder.Connect(encoder.GetOutputPort("state"),
+                        allocator.GetInputPort("state"))
     uniform = builder.AddNamedSystem("allocator_noise", RandomSource(
-        RandomDistribution.kUniform, 2, period))
-    builder.Connect(encoder.GetOutputPort("state"),
-                    allocator.GetInputPort("state"))
+        RandomDistribution.kUniform, allocator.GetInputPort("uniform").size(),
+        period))
     builder.Connect(cost_port, allocator.GetInputPort("cost"))
     builder.Connect(uniform.get_output_port(),
                     allocator.GetInputPort("uniform"))

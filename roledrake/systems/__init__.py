@@ -3,6 +3,7 @@
 from roledrake.systems.admittance import AdmittanceController
 from roledrake.systems.allocator import QLearningRoleAllocator
 from roledrake.systems.fuzzy import CooperationFeatures, FuzzyStateEncoder
+from roledrake.systems.fuzzy_allocator import FuzzyQLearningRoleAllocator
 from roledrake.systems.human import HumanForceModel
 from roledrake.systems.metrics import CooperationMetrics
 
@@ -10,6 +11,7 @@ __all__ = [
     "AdmittanceController",
     "CooperationFeatures",
     "CooperationMetrics",
+    "FuzzyQLearningRoleAllocator",
     "FuzzyStateEncoder",
     "HumanForceModel",
     "QLearningRoleAllocator",

@@ -1,0 +1,197 @@
+"""Role allocation by fuzzy Q-learning (Glorennec & Jouffe 1997).
+
+The crisp allocator (:mod:`roledrake.systems.allocator`) keeps one Q row per
+combination of each signal's strongest set and picks one of six roles. Here
+every rule whose sets all fire takes part, weighted by its firing strength
+phi_i, the product of its sets' membership degrees (normalised to sum to 1):
+
+* each active rule i picks its own action a_i from its row q[i, .] (greedy,
+  ties broken at random, or epsilon-greedy, as the crisp allocator);
+* the role is continuous: alpha_1 = sum_i phi_i A[a_i];
+* Q(x, a) = sum_i phi_i q[i, a_i]; the value of the next state is
+  V(x') = sum_j phi'_j q[j, a'_j] (SARSA form) or sum_j phi'_j max q[j, .];
+* the TD error delta = r + gamma V(x') - Q(x, a) (Q from the current table)
+  is shared out by firing strength: q[i, a_i] += lr phi_i delta.
+
+The rule table has the crisp allocator's shape (625 x 6 in the paper), so
+the runner carries it over between episodes in the same way.
+
+Glorennec, P. Y., Jouffe, L. (1997). Fuzzy Q-learning. Proc. 6th IEEE Int.
+Conf. on Fuzzy Systems, 659-662.
+"""
+
+from __future__ import annotations
+
+import itertools
+from typing import Tuple
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from roledrake.config import LearningConfig
+from roledrake.systems.allocator import MODES, choose_action
+from roledrake.systems.fuzzy import crisp_state
+
+# Episode bookkeeping ahead of the rule arrays: whether a first step has been
+# taken, the cost at the last step, the current role.
+_STARTED, _LAST_COST, _ROLE = range(3)
+
+
+def active_rules(memberships: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+    """Rules that fire and their normalised strengths.
+
+    Args:
+        memberships: degrees, shape (signals, sets).
+
+    Returns:
+        (rule indices as in :func:`crisp_state`, strengths summing to 1),
+        only rules with a strength above zero.
+    """
+    num_sets = memberships.shape[1]
+    firing = [np.flatnonzero(row > 0) for row in memberships]
+    rules, strengths = [], []
+    for combination in itertools.product(*firing):
+        strength = float(np.prod([memberships[signal, chosen] for
+                                  signal, chosen in enumerate(combination)]))
+        rules.append(crisp_state(combination, num_sets))
+        strengths.append(strength)
+    strengths = np.asarray(strengths)
+    return np.asarray(rules, dtype=int), strengths / strengths.sum()
+
+
+class FuzzyQLearningRoleAllocator(LeafSystem):
+    """The human's role alpha_1 from all firing rules of the fuzzy state.
+
+    Input ports:
+        memberships: signals * sets membership degrees (the
+            ``FuzzyStateEncoder``'s output), signal by signal.
+        cost: the running episode cost (OES so far) (1); the reward of a
+            step is minus its increase since the previous step.
+        uniform: two uniform samples in [0, 1) per possible active rule
+            (2 * 2^signals), for exploration and for breaking ties.
+
+    Output ports:
+        alpha: the human's role alpha_1 (1), continuous in [min A, max A].
+
+    Args:
+        config: actions, learning rate, discount, rules and mode.
+        num_signals: signals of the fuzzy state (the paper's 4).
+        num_sets: triangular sets per signal (the paper's 5).
+    """
+
+    def __init__(self, config: LearningConfig, num_signals: int,
+                 num_sets: int):
+        super().__init__()
+        if config.mode not in MODES:
+            raise ValueError(f"learning.mode: unknown {config.mode!r}")
+        self._actions = np.asarray(config.actions, dtype=float)
+        self._config = config
+        self._num_signals, self._num_sets = num_signals, num_sets
+        self.num_states = num_sets ** num_signals
+        # With triangular sets at most two sets of each signal fire.
+        self.max_rules = 2 ** num_signals
+        self._initial_action = int(np.flatnonzero(
+            np.isclose(self._actions, config.initial_role))[0])
+        self._epsilon = (config.epsilon
+                         if config.exploration == "epsilon_greedy" else 0.0)
+        initial_role = (config.fixed_role if config.mode == "fixed"
+                        else config.initial_role)
+
+        self._memberships_in = self.DeclareVectorInputPort(
+            "memberships", num_signals * num_sets)
+        self._cost_in = self.DeclareVectorInputPort("cost", 1)
+        self._uniform_in = self.DeclareVectorInputPort("uniform",
+                                                       2 * self.max_rules)
+        self._q = self.DeclareDiscreteState(self.num_states
+                                            * self._actions.size)
+        # [started, last cost, role, rules (R), strengths (R), actions (R)].
+        episode = np.zeros(3 + 3 * self.max_rules)
+        episode[_ROLE] = initial_role
+        self._episode = self.DeclareDiscreteState(episode)
+        if config.mode != "fixed":
+            self.DeclarePeriodicDiscreteUpdateEvent(config.period, 0.0,
+                                                    self._step)
+        self.DeclareVectorOutputPort(
+            "alpha", 1, self._calc_alpha,
+            prerequisites_of_calc={self.discrete_state_ticket(self._episode)})
+
+    @property
+    def actions(self) -> np.ndarray:
+        """The role values each rule chooses from."""
+        return self._actions.copy()
+
+    def get_q_table(self, context) -> np.ndarray:
+        """Copy of the rule table q, shape (num_states, num_actions)."""
+        return context.get_discrete_state(self._q).get_value().reshape(
+            self.num_states, self._actions.size).copy()
+
+    def set_q_table(self, context, q_table: np.ndarray) -> None:
+        """Writes q, shape (num_states, num_actions), into ``context``."""
+        q_table = np.asarray(q_table, dtype=float)
+        expected = (self.num_states, self._actions.size)
+        if q_table.shape != expected:
+            raise ValueError(f"Q-table shape {q_table.shape} != {expected}")
+        context.get_mutable_discrete_state(self._q).SetFromVector(
+            q_table.ravel())
+
+    def _unpack(self, episode: np.ndarray):
+        r = self.max_rules
+        rules = episode[3:3 + r].astype(int)
+        strengths = episode[3 + r:3 + 2 * r]
+        actions = episode[3 + 2 * r:].astype(int)
+        return rules, strengths, actions
+
+    def _pack(self, episode: np.ndarray, rules, strengths, actions) -> None:
+        r, n = self.max_rules, len(rules)
+        episode[3:] = 0.0
+        episode[3:3 + n] = rules
+        episode[3 + r:3 + r + n] = strengths
+        episode[3 + 2 * r:3 + 2 * r + n] = actions
+
+    def _step(self, context, discrete_state):
+        episode = context.get_discrete_state(self._episode).get_value().copy()
+        memberships = self._memberships_in.Eval(context).reshape(
+            self._num_signals, self._num_sets)
+        rules, strengths = active_rules(memberships)
+        cost = self._cost_in.Eval(context)[0]
+        n_actions = self._actions.size
+        q = context.get_discrete_state(self._q).get_value().reshape(
+            self.num_states, n_actions)
+        if episode[_STARTED] < 0.5:
+            # First step: x0 observed, the initial role acts in every rule.
+            actions = np.full(rules.size, self._initial_action)
+        else:
+            uniform = self._uniform_in.Eval(context)
+            actions = np.array([
+                choose_action(q[rule], uniform[2 * k], uniform[2 * k + 1],
+                              self._epsilon)
+                for k, rule in enumerate(rules)], dtype=int)
+            if self._config.mode == "learn":
+                q = self._update(q, episode, cost, rules, strengths, actions)
+                discrete_state.set_value(self._q, q.ravel())
+            episode[_ROLE] = float(strengths @ self._actions[actions])
+        episode[_STARTED], episode[_LAST_COST] = 1.0, cost
+        self._pack(episode, rules, strengths, actions)
+        discrete_state.set_value(self._episode, episode)
+
+    def _update(self, q: np.ndarray, episode: np.ndarray, cost: float,
+                rules: np.ndarray, strengths: np.ndarray,
+                actions: np.ndarray) -> np.ndarray:
+        """q after the TD update of the previous step's rules."""
+        last_rules, last_strengths, last_actions = self._unpack(episode)
+        reward = -(cost - episode[_LAST_COST])
+        if self._config.update_rule == "sarsa":
+            next_value = strengths @ q[rules, actions]
+        else:
+            next_value = strengths @ q[rules].max(axis=1)
+        q_taken = last_strengths @ q[last_rules, last_actions]
+        delta = reward + self._config.discount * next_value - q_taken
+        q = q.copy()
+        # Padding entries have strength 0 and change nothing.
+        np.add.at(q, (last_rules, last_actions),
+                  self._config.learning_rate * last_strengths * delta)
+        return q
+
+    def _calc_alpha(self, context, output: BasicVector):
+        output.SetAtIndex(0, context.get_discrete_state(
+            self._episode).GetAtIndex(_ROLE))

@@ -29,7 +29,8 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from roledrake.config import LearningConfig
-from roledrake.systems.allocator import MODES, choose_action
+from roledrake.systems.allocator import (MODES, QLearningRoleAllocator,
+                                         choose_action)
 from roledrake.systems.fuzzy import crisp_state
 
 # Episode bookkeeping ahead of the rule arrays: whether a first step has been
@@ -57,6 +58,17 @@ def active_rules(memberships: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
         strengths.append(strength)
     strengths = np.asarray(strengths)
     return np.asarray(rules, dtype=int), strengths / strengths.sum()
+
+
+def policy_settings(config: LearningConfig) -> Tuple[int, float, float]:
+    """(index of the initial role in the actions, exploration probability,
+    role before the first step)."""
+    initial_action = int(np.flatnonzero(np.isclose(
+        np.asarray(config.actions, dtype=float), config.initial_role))[0])
+    epsilon = (config.epsilon if config.exploration == "epsilon_greedy"
+               else 0.0)
+    role = config.fixed_role if config.mode == "fixed" else config.initial_role
+    return initial_action, epsilon, role
 
 
 class FuzzyQLearningRoleAllocator(LeafSystem):
@@ -90,12 +102,8 @@ class FuzzyQLearningRoleAllocator(LeafSystem):
         self.num_states = num_sets ** num_signals
         # With triangular sets at most two sets of each signal fire.
         self.max_rules = 2 ** num_signals
-        self._initial_action = int(np.flatnonzero(
-            np.isclose(self._actions, config.initial_role))[0])
-        self._epsilon = (config.epsilon
-                         if config.exploration == "epsilon_greedy" else 0.0)
-        initial_role = (config.fixed_role if config.mode == "fixed"
-                        else config.initial_role)
+        self._initial_action, self._epsilon, initial_role = (
+            policy_settings(config))
 
         self._memberships_in = self.DeclareVectorInputPort(
             "memberships", num_signals * num_sets)
@@ -115,24 +123,11 @@ class FuzzyQLearningRoleAllocator(LeafSystem):
             "alpha", 1, self._calc_alpha,
             prerequisites_of_calc={self.discrete_state_ticket(self._episode)})
 
-    @property
-    def actions(self) -> np.ndarray:
-        """The role values each rule chooses from."""
-        return self._actions.copy()
-
-    def get_q_table(self, context) -> np.ndarray:
-        """Copy of the rule table q, shape (num_states, num_actions)."""
-        return context.get_discrete_state(self._q).get_value().reshape(
-            self.num_states, self._actions.size).copy()
-
-    def set_q_table(self, context, q_table: np.ndarray) -> None:
-        """Writes q, shape (num_states, num_actions), into ``context``."""
-        q_table = np.asarray(q_table, dtype=float)
-        expected = (self.num_states, self._actions.size)
-        if q_table.shape != expected:
-            raise ValueError(f"Q-table shape {q_table.shape} != {expected}")
-        context.get_mutable_discrete_state(self._q).SetFromVector(
-            q_table.ravel())
+    # The role values and the table's accessors are the crisp allocator's:
+    # they rely only on ``_actions``, ``_q`` and ``num_states``.
+    actions = QLearningRoleAllocator.actions
+    get_q_table = QLearningRoleAllocator.get_q_table
+    set_q_table = QLearningRoleAllocator.set_q_table
 
     def _unpack(self, episode: np.ndarray):
         r = self.max_rules

@@ -1,0 +1,104 @@
+"""The reproduction: verdict rules on synthetic results, and the tiny
+preset end to end (every figure, CSV and the claims table)."""
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from roledrake import experiments as ex
+from roledrake.config import dump_scenario
+from roledrake.sweep import RunResult
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _result(**per_episode):
+    count = len(next(iter(per_episode.values())))
+    episodes = [{name: float(values[i]) for name, values in
+                 per_episode.items()} for i in range(count)]
+    return RunResult(episodes=episodes, q_table=np.zeros(1), series=[],
+                     wall_time=0.0)
+
+
+def _study(curve_of_seed, fixed_oes, learned_oes):
+    """A study of the tiny plan with synthetic figures in place of runs."""
+    plan = ex.Plan(ex.PRESETS["tiny"])
+    results = {}
+    for cell in plan.cells("one_dof"):
+        oes = curve_of_seed(cell.seed)
+        results[dump_scenario(plan.learn(cell).scenario)] = _result(oes=oes)
+        results[dump_scenario(plan.frozen(cell).scenario)] = _result(
+            oes=[learned_oes(cell.seed)])
+        for role in ex.FIXED_ROLES:
+            results[dump_scenario(plan.fixed(cell, role).scenario)] = \
+                _result(oes=[fixed_oes(role, cell.seed)])
+    return plan, ex.Study(plan, results)
+
+
+def _claims_1_and_5(curve_of_seed, fixed_oes, learned_oes):
+    plan, study = _study(curve_of_seed, fixed_oes, learned_oes)
+    specs = [plan.learn(cell) for cell in plan.cells("one_dof")]
+    return (ex.claim_1(study, specs)[1],
+            ex.claim_5(study, plan.cells("one_dof"), "crisp")[1])
+
+
+def test_verdicts_follow_the_numbers():
+    # Tiny preset: 3 episodes; first window 1, last window 3, plateau 1-3.
+    # Both runs drop by 50, so the interval of the drop has zero width.
+    flat_after_fall = {0: [100.0, 50.0, 50.0], 1: [120.0, 69.0, 70.0]}
+    claim_1, claim_5 = _claims_1_and_5(
+        lambda seed: flat_after_fall[seed],
+        lambda role, seed: 10.0 + role + seed, lambda seed: 5.0 + seed)
+    assert claim_1 == "holds only in part: falls; not levels off"
+    assert claim_5 == "holds"
+
+
+def test_verdicts_when_learning_is_worse():
+    claim_1, claim_5 = _claims_1_and_5(
+        lambda seed: [50.0, 60.0 + seed, 70.0],
+        lambda role, seed: 10.0 + role + 0.1 * seed,
+        lambda seed: 20.0 + seed)
+    assert claim_1 == "does not hold"
+    assert claim_5.startswith("does not hold: fixed alpha_1 in {0.1, 0.2")
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("reproduction")
+    completed = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / "reproduce.py"), "--tiny",
+         "--workers", "2", "--out", str(out)],
+        capture_output=True, text=True, timeout=400, cwd=ROOT)
+    assert completed.returncode == 0, completed.stderr[-2000:]
+    return out, completed.stdout
+
+
+def test_tiny_reproduction_writes_every_figure(tiny_run):
+    out, _ = tiny_run
+    for stem in ("fig08_oes", "fig09_completion_time", "fig10_alpha",
+                 "fig11_force", "fig12_fixed_vs_learned", "fig13_weights"):
+        assert (out / f"{stem}.png").stat().st_size > 10_000
+        lines = (out / f"{stem}.csv").read_text().splitlines()
+        assert len(lines) > 1
+    assert (out / "sensitivity.csv").is_file()
+
+
+def test_tiny_claims_table_has_all_six_claims(tiny_run):
+    out, stdout = tiny_run
+    table = (out / "claims.md").read_text()
+    assert table in stdout
+    claims = set(re.findall(r"^\| (\d) \(fig", table, flags=re.M))
+    assert claims == {"1", "2", "3", "4", "5", "6"}
+    verdicts = re.findall(r"\| ([^|]+) \|$", table, flags=re.M)[1:]
+    assert all(v.startswith(("holds", "does not hold")) for v in verdicts
+               if v.strip() != "verdict")
+    # The fuzzy allocator is compared on claims 1 and 5.
+    assert re.search(r"^\| 1 \(fig08_oes.png\) \| 1-DOF \| fuzzy", table,
+                     flags=re.M)
+    assert re.search(r"^\| 5 \(fig12\S* \| 1-DOF \| fuzzy", table,
+                     flags=re.M)
+    assert re.search(r"total \d+ s", stdout)

@@ -1,0 +1,92 @@
+"""The reproduction's statistics against hand-computed values."""
+
+import math
+
+import numpy as np
+import pytest
+
+from roledrake.stats import (Estimate, incomplete_beta, mean_ci,
+                             paired_difference, pearson, plateau_test,
+                             slope_ci, t_cdf, t_quantile)
+
+
+@pytest.mark.parametrize("df, expected", [
+    (1, 12.7062), (2, 4.3027), (4, 2.7764), (9, 2.2622), (29, 2.0452),
+    (10000, 1.9602)])
+def test_t_quantile_matches_tables(df, expected):
+    assert t_quantile(0.975, df) == pytest.approx(expected, abs=1e-4)
+    assert t_quantile(0.025, df) == pytest.approx(-expected, abs=1e-4)
+
+
+def test_t_cdf_and_incomplete_beta():
+    assert t_cdf(0.0, 5) == pytest.approx(0.5)
+    assert incomplete_beta(1.0, 1.0, 0.3) == pytest.approx(0.3)
+    # t with 1 degree of freedom is Cauchy: F(1) = 3/4.
+    assert t_cdf(1.0, 1) == pytest.approx(0.75)
+
+
+def test_mean_ci_of_a_known_sample():
+    # mean 3, SD sqrt(2.5), SE sqrt(0.5), t(0.975, 4) = 2.7764.
+    estimate = mean_ci([1, 2, 3, 4, 5])
+    half = 2.776445 * math.sqrt(0.5)
+    assert estimate.mean == 3.0 and estimate.n == 5
+    assert estimate.low == pytest.approx(3 - half, rel=1e-6)
+    assert estimate.high == pytest.approx(3 + half, rel=1e-6)
+    assert estimate.above(1.0) and not estimate.above(1.1)
+
+
+def test_mean_ci_drops_non_finite_and_needs_two_values():
+    assert mean_ci([2.0, np.nan]).n == 1
+    assert math.isnan(mean_ci([2.0]).low)
+    assert mean_ci([]).n == 0
+    assert Estimate(1.0, math.nan, math.nan, 1).text() == "1 (n=1)"
+
+
+def test_paired_difference():
+    estimate = paired_difference([3, 5, 7], [1, 2, 3])  # 2, 3, 4
+    assert estimate.mean == pytest.approx(3.0)
+    assert estimate.low == pytest.approx(3 - 4.302653 / math.sqrt(3))
+    with pytest.raises(ValueError):
+        paired_difference([1, 2], [1, 2, 3])
+
+
+def test_slope_ci_by_hand():
+    # b = Sxy / Sxx = 4.5 / 5; SSE = 0.7; SE = sqrt(0.7 / 2 / 5).
+    estimate = slope_ci([0, 1, 2, 3], [0, 1, 1, 3])
+    half = 4.302653 * math.sqrt(0.07)
+    assert estimate.mean == pytest.approx(0.9)
+    assert estimate.low == pytest.approx(0.9 - half, rel=1e-6)
+    assert estimate.high == pytest.approx(0.9 + half, rel=1e-6)
+
+
+def _runs(curve, noise=0.0, runs=4):
+    rng = np.random.default_rng(0)
+    episodes = np.arange(1, 31)
+    return np.array([curve(episodes) * (1 + noise * rng.standard_normal(30))
+                     for _ in range(runs)])
+
+
+def test_plateau_test_accepts_a_curve_that_levels_off():
+    curves = _runs(lambda e: 1000 + 5000 * np.exp(-e / 4), noise=0.002)
+    result = plateau_test(curves, range(25, 31), tolerance=0.02)
+    assert result.levels_off
+    assert abs(result.slope.mean) < 0.005
+
+
+def test_plateau_test_rejects_a_curve_still_falling():
+    # Slope -200 per episode against a window mean of 4500: -4.4 %.
+    curves = _runs(lambda e: 10000 - 200.0 * e, noise=0.002)
+    result = plateau_test(curves, range(25, 31), tolerance=0.02)
+    assert not result.levels_off
+    assert result.slope.mean == pytest.approx(-200 / 4500, rel=0.05)
+
+
+def test_plateau_test_rejects_a_window_too_noisy_to_tell():
+    curves = _runs(lambda e: np.full(e.shape, 1000.0), noise=0.3, runs=2)
+    assert not plateau_test(curves, range(25, 31)).levels_off
+
+
+def test_pearson():
+    assert pearson([1, 2, 3], [2, 4, 6]) == pytest.approx(1.0)
+    assert pearson([1, 2, 3], [3, 2, 1]) == pytest.approx(-1.0)
+    assert math.isnan(pearson([1, 1, 1], [1, 2, 3]))

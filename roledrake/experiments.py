@@ -19,7 +19,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from roledrake.config import PAPER_ACTIONS, Scenario, dump_scenario
-from roledrake.config import load_scenario
+from roledrake.config import load_scenario, load_scenario_text
 from roledrake.stats import (Estimate, mean_ci, paired_difference, pearson,
                              plateau_test, run_slopes, slope_ci)
 from roledrake.sweep import RunResult, run_sweep
@@ -114,7 +114,7 @@ PRESETS = {
         fuzzy_seeds={"one_dof": (0,)}, w1_task="one_dof",
         w1_values=(0.0, 0.5, 1.0), w1_seeds=(0,),
         sensitivity=(("hand_mass", 0),), sensitivity_task="one_dof",
-        sensitivity_seeds=(0, 1), time_limit=2.0),
+        sensitivity_seeds=(0, 1), time_limit=1.5),
     # Under 15 minutes on 2 idle cores.
     "default": Preset(
         name="default", episodes=30, eval_episodes=2,
@@ -268,6 +268,17 @@ class Study:
     def runs(self) -> int:
         """Number of distinct runs made."""
         return len(self._results)
+
+    def compute_time(self) -> Dict[str, float]:
+        """Summed wall time (s) of the runs by task and learning mode, as
+        measured in the workers (for budgeting presets)."""
+        totals: Dict[str, float] = {}
+        for key, result in self._results.items():
+            scenario = load_scenario_text(key)
+            name = (f"{type(scenario.task).__name__} "
+                    f"{scenario.learning.mode}")
+            totals[name] = totals.get(name, 0.0) + result.wall_time
+        return totals
 
 
 def _unique(specs: Sequence[RunSpec]) -> Dict[str, RunSpec]:
@@ -661,3 +672,56 @@ def estimate_columns(matrix: np.ndarray) -> Tuple[np.ndarray, ...]:
     estimates: List[Estimate] = [mean_ci(column) for column in matrix.T]
     return tuple(np.array([getattr(e, name) for e in estimates])
                  for name in ("mean", "low", "high"))
+
+
+def role_variation(result: RunResult) -> float:
+    """Total variation of alpha_1 per second (1/s) over the kept episodes:
+    the sum of |alpha_1 steps| divided by their duration."""
+    steps = sum(float(np.abs(np.diff(s["alpha"])).sum())
+                for s in result.series)
+    duration = sum(float(s["time"][-1] - s["time"][0])
+                   for s in result.series)
+    return steps / duration if duration > 0 else float("nan")
+
+
+def jerk_share(result: RunResult, scenario: Scenario) -> float:
+    """Fraction of the run's OES that comes from the TJerk term."""
+    metrics = scenario.metrics
+    jerk = metrics.w2 * episode_values(result, "tjerk") / metrics.jerk_scale
+    return float(np.mean(jerk / episode_values(result, "oes")))
+
+
+def mechanism_table(study: Study) -> List[Dict[str, str]]:
+    """Why the learned policy scores as it does: how much its role moves
+    and how much of its OES is jerk, beside the best fixed role's."""
+    plan = study.plan
+    rows = []
+    for algorithm in ("crisp", "fuzzy"):
+        for task in plan.tasks(algorithm):
+            cells = plan.cells(task, algorithm)
+            learned, fixed = fixed_vs_learned(study, cells, algorithm)
+            best = min(fixed, key=lambda role: np.mean(fixed[role]))
+            frozen = [plan.frozen(cell, algorithm) for cell in cells]
+            best_fixed = [plan.fixed(cell, best) for cell in cells]
+
+            def figure(specs, name):
+                return mean_ci([np.mean(episode_values(study[s], name))
+                                for s in specs]).text()
+
+            rows.append({
+                "task": TASK_NAMES[task], "allocator": algorithm,
+                "alpha_1 variation, last 5 learning (1/s)": mean_ci([
+                    role_variation(study[plan.learn(cell, algorithm)])
+                    for cell in cells]).text(),
+                "jerk share of OES, learned": mean_ci([
+                    jerk_share(study[s], s.scenario) for s in frozen]).text(),
+                "best fixed alpha_1": f"{best:g}",
+                "jerk share, best fixed": mean_ci([
+                    jerk_share(study[s], s.scenario)
+                    for s in best_fixed]).text(),
+                "THF learned / best fixed (N)":
+                    f"{figure(frozen, 'thf')} / {figure(best_fixed, 'thf')}",
+                "TJerk learned / best fixed (m/s^3)":
+                    f"{figure(frozen, 'tjerk')} / "
+                    f"{figure(best_fixed, 'tjerk')}"})
+    return rows

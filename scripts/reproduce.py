@@ -237,6 +237,9 @@ def main() -> None:
     command = "python scripts/reproduce.py" + (
         " --full" if args.full else " --tiny" if args.tiny else "")
     claims = claims_markdown(ex.claims_table(study), preset, command)
+    claims += ("\nWhy (greedy evaluation of the learned policy against the "
+               "best fixed role; same operators and seeds):\n\n"
+               + markdown_table(ex.mechanism_table(study)))
     atomic_write_text(out / "claims.md", claims)
     print(claims)
     if preset.sensitivity:
@@ -246,6 +249,9 @@ def main() -> None:
         atomic_write_text(out / "sensitivity.md", sensitivity)
         print(f"Sensitivity ({preset.sensitivity_task}, seeds "
               f"{list(preset.sensitivity_seeds)}):\n\n{sensitivity}")
+    print("compute per group (s, summed over workers): " + ", ".join(
+        f"{name} {seconds:.0f}" for name, seconds in
+        sorted(study.compute_time().items())))
     total = time.perf_counter() - started
     print(f"{study.runs} runs; simulation {simulated:.0f} s, total "
           f"{total:.0f} s ({total / 60:.1f} min) with {args.workers} "

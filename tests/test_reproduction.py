@@ -93,9 +93,9 @@ def test_tiny_claims_table_has_all_six_claims(tiny_run):
     assert table in stdout
     claims = set(re.findall(r"^\| (\d) \(fig", table, flags=re.M))
     assert claims == {"1", "2", "3", "4", "5", "6"}
-    verdicts = re.findall(r"\| ([^|]+) \|$", table, flags=re.M)[1:]
-    assert all(v.startswith(("holds", "does not hold")) for v in verdicts
-               if v.strip() != "verdict")
+    rows = re.findall(r"^\| \d \(fig.*\| ([^|]+) \|$", table, flags=re.M)
+    assert len(rows) >= 6
+    assert all(v.startswith(("holds", "does not hold")) for v in rows)
     # The fuzzy allocator is compared on claims 1 and 5.
     assert re.search(r"^\| 1 \(fig08_oes.png\) \| 1-DOF \| fuzzy", table,
                      flags=re.M)

@@ -214,6 +214,10 @@ class LearningConfig:
     # "learn": update Q; "frozen": greedy on a fixed Q; "fixed": fixed_role.
     mode: str = "learn"
     fixed_role: float = 0.4
+    # "crisp": one Q row per strongest-set state (the paper's); "fuzzy":
+    # every firing rule weighted by its strength, continuous alpha_1
+    # (Glorennec & Jouffe 1997; roledrake.systems.fuzzy_allocator).
+    algorithm: str = "crisp"
 
 
 @dataclasses.dataclass
@@ -654,6 +658,7 @@ def _validate_learning(scenario: Scenario) -> None:
     _choice(learning.exploration, ["greedy", "epsilon_greedy"],
             "learning.exploration")
     _fraction(learning.epsilon, "learning.epsilon")
+    _choice(learning.algorithm, ["crisp", "fuzzy"], "learning.algorithm")
 
 
 def _validate_fuzzy(fuzzy: FuzzyConfig) -> None:

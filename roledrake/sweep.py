@@ -47,7 +47,7 @@ def run_scenario(scenario_yaml: str, keep_series: int = 0,
     started = time.perf_counter()
     runner = EpisodeRunner(scenario, q_table=q_table)
     results = runner.run()
-    kept = results[len(results) - keep_series:] if keep_series > 0 else []
+    kept = results[len(results) - min(max(keep_series, 0), len(results)):]
     return RunResult(episodes=[r.summary() for r in results],
                      q_table=runner.q_table,
                      series=[r.series for r in kept],

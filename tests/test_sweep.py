@@ -24,6 +24,8 @@ def test_process_pool_matches_serial():
     serial = [run_scenario(dump_scenario(s), keep_series=1)
               for s in scenarios]
     pooled = run_sweep(scenarios, workers=2, keep_series=1)
+    assert len(run_scenario(dump_scenario(scenarios[0]),
+                            keep_series=5).series) == 2
     for a, b in zip(serial, pooled):
         _same(a, b)
         np.testing.assert_array_equal(a.series[0]["alpha"],

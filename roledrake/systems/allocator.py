@@ -46,22 +46,13 @@ def td_target(reward: float, discount: float, q_next: np.ndarray,
     return reward + discount * bootstrap
 
 
-class QLearningRoleAllocator(LeafSystem):
-    """The human's role alpha_1 chosen by Q-learning over fuzzy states.
-
-    Input ports:
-        state: crisp fuzzy state index (1).
-        cost: the running episode cost (OES so far) (1); the reward of a
-            step is minus its increase since the previous step.
-        uniform: two uniform samples in [0, 1) per step (a RandomSource),
-            for exploration and for breaking ties.
-
-    Output ports:
-        alpha: the human's role alpha_1 (1).
+class TabularRoleAllocator(LeafSystem):
+    """What the role allocators share: the role values, the policy settings
+    and the Q-table (num_states x actions), held as Drake state.
 
     Args:
-        config: actions, learning rate, discount, rules and mode.
-        num_states: size of the fuzzy state space (625 in the paper).
+        config: actions, exploration and mode.
+        num_states: rows of the Q-table.
     """
 
     def __init__(self, config: LearningConfig, num_states: int):
@@ -79,21 +70,9 @@ class QLearningRoleAllocator(LeafSystem):
             np.isclose(self._actions, config.initial_role))[0])
         self._epsilon = (config.epsilon
                          if config.exploration == "epsilon_greedy" else 0.0)
-        initial_role = (config.fixed_role if config.mode == "fixed"
-                        else config.initial_role)
-
-        self._state_in = self.DeclareVectorInputPort("state", 1)
-        self._cost_in = self.DeclareVectorInputPort("cost", 1)
-        self._uniform_in = self.DeclareVectorInputPort("uniform", 2)
+        self._initial_role = (config.fixed_role if config.mode == "fixed"
+                              else config.initial_role)
         self._q = self.DeclareDiscreteState(num_states * self._actions.size)
-        self._episode = self.DeclareDiscreteState(
-            np.array([0.0, self._initial_action, 0.0, initial_role, 0.0]))
-        if config.mode != "fixed":
-            self.DeclarePeriodicDiscreteUpdateEvent(config.period, 0.0,
-                                                    self._step)
-        self.DeclareVectorOutputPort(
-            "alpha", 1, self._calc_alpha,
-            prerequisites_of_calc={self.discrete_state_ticket(self._episode)})
 
     @property
     def actions(self) -> np.ndarray:
@@ -120,6 +99,44 @@ class QLearningRoleAllocator(LeafSystem):
             raise ValueError(f"Q-table shape {q_table.shape} != {expected}")
         context.get_mutable_discrete_state(self._q).SetFromVector(
             q_table.ravel())
+
+    def _refuse(self, context, reason: str) -> EventStatus:
+        """Stops the episode with Q and the role unchanged."""
+        return EventStatus.ReachedTermination(
+            self, f"{reason} at t = {context.get_time():.3f} s")
+
+
+class QLearningRoleAllocator(TabularRoleAllocator):
+    """The human's role alpha_1 chosen by Q-learning over fuzzy states.
+
+    Input ports:
+        state: crisp fuzzy state index (1).
+        cost: the running episode cost (OES so far) (1); the reward of a
+            step is minus its increase since the previous step.
+        uniform: two uniform samples in [0, 1) per step (a RandomSource),
+            for exploration and for breaking ties.
+
+    Output ports:
+        alpha: the human's role alpha_1 (1).
+
+    Args:
+        config: actions, learning rate, discount, rules and mode.
+        num_states: size of the fuzzy state space (625 in the paper).
+    """
+
+    def __init__(self, config: LearningConfig, num_states: int):
+        super().__init__(config, num_states)
+        self._state_in = self.DeclareVectorInputPort("state", 1)
+        self._cost_in = self.DeclareVectorInputPort("cost", 1)
+        self._uniform_in = self.DeclareVectorInputPort("uniform", 2)
+        self._episode = self.DeclareDiscreteState(np.array(
+            [0.0, self._initial_action, 0.0, self._initial_role, 0.0]))
+        if config.mode != "fixed":
+            self.DeclarePeriodicDiscreteUpdateEvent(config.period, 0.0,
+                                                    self._step)
+        self.DeclareVectorOutputPort(
+            "alpha", 1, self._calc_alpha,
+            prerequisites_of_calc={self.discrete_state_ticket(self._episode)})
 
     def _step(self, context, discrete_state):
         episode = context.get_discrete_state(self._episode).get_value().copy()
@@ -166,11 +183,6 @@ class QLearningRoleAllocator(LeafSystem):
         episode[_LAST_COST], episode[_ROLE] = cost, self._actions[a_next]
         discrete_state.set_value(self._episode, episode)
         return None
-
-    def _refuse(self, context, reason: str) -> EventStatus:
-        """Stops the episode with Q and the role unchanged."""
-        return EventStatus.ReachedTermination(
-            self, f"{reason} at t = {context.get_time():.3f} s")
 
     def _calc_alpha(self, context, output: BasicVector):
         output.SetAtIndex(0, context.get_discrete_state(

@@ -479,6 +479,7 @@ def add_one_dof_station(builder: DiagramBuilder, task: OneDofTaskConfig,
 
 
 def _check_finite(values, what: str, context: Context) -> None:
+    """Raises unless every one of ``values`` (a list of floats) is finite."""
     for value in values:
         if not math.isfinite(value):
             raise RuntimeError(
@@ -512,10 +513,11 @@ class DesiredPanelPose(LeafSystem):
                 self.input_port_ticket(self._motion.get_index())})
 
     def _calc(self, context: Context, output: AbstractValue) -> None:
-        motion = self._motion.Eval(context)
+        motion = self._motion.Eval(context).tolist()
         _check_finite(motion, "the desired panel motion", context)
+        lead = self._lead
         output.get_mutable_value().set_translation(
-            motion[:3] + self._lead * motion[3:])
+            [p + lead * v for p, v in zip(motion[:3], motion[3:])])
 
 
 class AnalyticArmIK(LeafSystem):
@@ -550,7 +552,7 @@ class AnalyticArmIK(LeafSystem):
 
     def _calc(self, context: Context, output) -> None:
         motion = self._motion.Eval(context)
-        _check_finite(motion, "the desired panel motion", context)
+        _check_finite(motion.tolist(), "the desired panel motion", context)
         q = self._geometry.inverse_kinematics(
             motion[:3] + self._p_PW_W, self._R_W6, self._q0)
         output.get_mutable_value()[:] = np.clip(q, self._lower, self._upper)
@@ -559,12 +561,13 @@ class AnalyticArmIK(LeafSystem):
 class PanelPointState(LeafSystem):
     """Plant state -> ``[p_WP, v_WP]``, the world position and velocity of P.
 
-    Evaluates the panel's pose and spatial velocity in a scratch context of
-    the plant (overwritten from the input on every evaluation; it holds no
-    state of its own). This is ~2.5x cheaper in pydrake 1.51 than reading the
-    plant's body-poses and body-spatial-velocities ports, which convert every
-    body's value to Python. The scratch context has the plant's default
-    parameters.
+    Evaluates the pose and spatial velocity of ``frame_P`` (a frame at P
+    fixed to the panel) in a scratch context of the plant (overwritten from
+    the input on every evaluation; it holds no state of its own). This is
+    ~2.5x cheaper in pydrake 1.51 than reading the plant's body-poses and
+    body-spatial-velocities ports, which convert every body's value to
+    Python, and ~5x cheaper than shifting the body's pose and velocity to P
+    in Python. The scratch context has the plant's default parameters.
 
     Input ports:
         plant_state: [q, v] of the plant.
@@ -572,13 +575,11 @@ class PanelPointState(LeafSystem):
         panel_state: [p_WP (3) m, v_WP (3) m/s].
     """
 
-    def __init__(self, plant: MultibodyPlant, body: RigidBody,
-                 p_BP: np.ndarray):
+    def __init__(self, plant: MultibodyPlant, frame_P: Frame):
         super().__init__()
         self._plant = plant
         self._scratch = plant.CreateDefaultContext()
-        self._body = body
-        self._p_BP = np.array(p_BP, dtype=float)
+        self._frame = frame_P
         self._state = self.DeclareVectorInputPort(
             "plant_state", plant.num_multibody_states())
         self.DeclareVectorOutputPort(
@@ -587,17 +588,12 @@ class PanelPointState(LeafSystem):
                 self.input_port_ticket(self._state.get_index())})
 
     def _calc(self, context: Context, output) -> None:
-        plant, scratch = self._plant, self._scratch
-        plant.SetPositionsAndVelocities(scratch, self._state.Eval(context))
-        X_WB = plant.EvalBodyPoseInWorld(scratch, self._body)
-        V_WB = plant.EvalBodySpatialVelocityInWorld(scratch, self._body)
-        r = X_WB.rotation().multiply(self._p_BP)
-        w, v = V_WB.rotational(), V_WB.translational()
+        scratch, frame = self._scratch, self._frame
+        self._plant.SetPositionsAndVelocities(scratch,
+                                              self._state.Eval(context))
         out = output.get_mutable_value()
-        out[:3] = X_WB.translation() + r
-        out[3] = v[0] + w[1] * r[2] - w[2] * r[1]
-        out[4] = v[1] + w[2] * r[0] - w[0] * r[2]
-        out[5] = v[2] + w[0] * r[1] - w[1] * r[0]
+        out[:3] = frame.CalcPoseInWorld(scratch).translation()
+        out[3:] = frame.CalcSpatialVelocityInWorld(scratch).translational()
 
 
 # ----------------------------------------------------------------------------
@@ -742,7 +738,7 @@ def add_arm_station(builder: DiagramBuilder, task: ArmTaskConfig,
         acceleration_feedforward)
     builder.Connect(interpolator.get_output_port(), desired_state_input)
 
-    sensor = builder.AddSystem(PanelPointState(plant, panel, p_BP))
+    sensor = builder.AddSystem(PanelPointState(plant, frame_P))
     sensor.set_name("station_panel_state")
     builder.Connect(plant.get_state_output_port(), sensor.get_input_port())
 

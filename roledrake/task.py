@@ -7,6 +7,8 @@ and the metrics use it to count boundary violations (the paper's
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from roledrake.config import TaskConfig
@@ -33,27 +35,48 @@ class TaskGeometry:
         self.opening_length = float(np.linalg.norm(axis))
         self.axis = axis / self.opening_length
         self.corridor_end = self.opening_length + task.overshoot_allowance
+        self._entrance, self._target = (self.entrance.tolist(),
+                                        self.target.tolist())
+        self._low_min, self._low_max = (self.low_min.tolist(),
+                                        self.low_max.tolist())
+        self._axis = self.axis.tolist()
 
     @property
     def dim(self) -> int:
         return self.start.size
 
-    def in_low_area(self, p: np.ndarray) -> bool:
-        return bool(np.all(p >= self.low_min) and np.all(p <= self.low_max))
+    # The checks below run every control tick on n = 1 or 3 coordinates:
+    # plain Python floats (math, zip), where numpy's per-call overhead
+    # would dominate.
 
-    def in_opening(self, p: np.ndarray) -> bool:
+    def in_low_area(self, p) -> bool:
+        return all(low <= x <= high for x, low, high in
+                   zip(_floats(p), self._low_min, self._low_max))
+
+    def in_opening(self, p) -> bool:
         """True inside the high-restricted corridor."""
-        offset = p - self.entrance
-        along = float(offset @ self.axis)
+        offset = [x - e for x, e in zip(_floats(p), self._entrance)]
+        along = sum(o * a for o, a in zip(offset, self._axis))
         if along < 0.0 or along > self.corridor_end:
             return False
-        across = offset - along * self.axis
-        return float(np.linalg.norm(across)) <= self.half_width
+        return norm([o - along * a for o, a in zip(offset, self._axis)]
+                    ) <= self.half_width
 
-    def is_allowed(self, p: np.ndarray) -> bool:
+    def is_allowed(self, p) -> bool:
         """True if P at ``p`` touches no boundary."""
         return self.in_low_area(p) or self.in_opening(p)
 
-    def reached(self, p: np.ndarray) -> bool:
+    def reached(self, p) -> bool:
         """True once P is within the target tolerance."""
-        return float(np.linalg.norm(p - self.target)) <= self.tolerance
+        return norm([x - g for x, g in zip(_floats(p), self._target)]
+                    ) <= self.tolerance
+
+
+def norm(values) -> float:
+    """Euclidean norm of a short list of floats."""
+    return math.sqrt(sum(value * value for value in values))
+
+
+def _floats(p):
+    """``p`` (array or sequence) as a list of floats."""
+    return p.tolist() if isinstance(p, np.ndarray) else list(p)

@@ -34,7 +34,7 @@ from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from roledrake.config import OPERATOR_VARIANTS, OperatorConfig
-from roledrake.task import TaskGeometry
+from roledrake.task import TaskGeometry, norm
 
 # Goals of the operator's plan, in order.
 GOAL_ENTRANCE, GOAL_TARGET = 0, 1
@@ -50,12 +50,19 @@ def resolve_variant(operator: OperatorConfig) -> OperatorConfig:
     return dataclasses.replace(operator, variant="nominal", **changes)
 
 
-def minimum_jerk(p_a: np.ndarray, p_b: np.ndarray, elapsed: float,
-                 duration: float):
-    """Position (m) and velocity (m/s) of a minimum-jerk movement a -> b."""
+def minimum_jerk_profile(elapsed: float, duration: float):
+    """(shape, rate) of a minimum-jerk movement: the fraction of the way
+    covered after ``elapsed`` s, and its rate of change (1/s)."""
     s = min(max(elapsed / duration, 0.0), 1.0)
     shape = s**3 * (10.0 - 15.0 * s + 6.0 * s * s)
     rate = 30.0 * s * s * (1.0 - s) ** 2 / duration
+    return shape, rate
+
+
+def minimum_jerk(p_a: np.ndarray, p_b: np.ndarray, elapsed: float,
+                 duration: float):
+    """Position (m) and velocity (m/s) of a minimum-jerk movement a -> b."""
+    shape, rate = minimum_jerk_profile(elapsed, duration)
     delta = p_b - p_a
     return p_a + shape * delta, rate * delta
 
@@ -132,6 +139,11 @@ class HumanForceModel(LeafSystem):
                           else np.asarray(p_BP, float))
             self._axes = (np.eye(3)[:, :n] if force_axes is None
                           else np.asarray(force_axes, float))
+            applied = ExternallyAppliedSpatialForce()
+            applied.body_index = panel_body_index
+            applied.p_BoBq_B = self._p_BP
+            self._applied = [applied]
+            self._no_torque = np.zeros(3)
             self.DeclareAbstractOutputPort(
                 "spatial_force",
                 lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
@@ -190,48 +202,59 @@ class HumanForceModel(LeafSystem):
         discrete_state.set_value(self._plan, plan)
 
     def _update(self, context, discrete_state):
-        n, op, h = self._n, self._op, self._h
+        # Scalar Python on lists: n is 1 or 3, where numpy's per-call
+        # overhead would dominate this 1 kHz callback.
+        n, op = self._n, self._op
         t = context.get_time()
-        x = self._state_in.Eval(context)
+        x = self._state_in.Eval(context).tolist()
         p, v = x[:n], x[n:]
         noise = self._noise_in.Eval(context)
 
-        delay = context.get_discrete_state(self._delay).get_value().copy()
-        write = int(delay[-1])
         if self._delay_ticks == 0:
             perceived = p
         else:
-            perceived = delay[write * n:(write + 1) * n].copy()
+            # discrete_state starts as a copy of the current state: only
+            # the slot written changes.
+            delay = discrete_state.get_mutable_value(self._delay)
+            write = int(delay[-1])
+            perceived = delay[write * n:(write + 1) * n].tolist()
             delay[write * n:(write + 1) * n] = p
             delay[-1] = (write + 1) % self._buffer_len
-            discrete_state.set_value(self._delay, delay)
 
         plan = context.get_discrete_state(self._plan).get_value()
-        t_a, duration = plan[2 * n], plan[2 * n + 1]
-        if t - t_a >= duration:
-            plan = self._replan(t, plan, perceived, noise[n:])
+        if t - plan[2 * n] >= plan[2 * n + 1]:
+            plan = self._replan(t, plan, np.array(perceived), noise[n:])
             discrete_state.set_value(self._plan, plan)
-        p_ref, v_ref = minimum_jerk(plan[:n], plan[n:2 * n], t - plan[2 * n],
-                                    plan[2 * n + 1])
+        plan = plan.tolist()
+        shape, rate = minimum_jerk_profile(t - plan[2 * n], plan[2 * n + 1])
         stiffness = (op.stiffness_precision if plan[2 * n + 3] > 0.5
                      else op.stiffness_transport)
-        command = stiffness * ((p_ref - p) + op.damping_to_stiffness *
-                               (v_ref - v))
-        sd = op.noise_coefficient * np.linalg.norm(command) + op.noise_floor
-        command = command + sd * self._noise_gain * noise[:n]
+        damping = op.damping_to_stiffness
+        command = []
+        for i in range(n):
+            delta = plan[n + i] - plan[i]
+            command.append(stiffness * ((plan[i] + shape * delta - p[i])
+                                        + damping * (rate * delta - v[i])))
+        sd = op.noise_coefficient * norm(command) + op.noise_floor
+        gain = sd * self._noise_gain
+        noise = noise[:n].tolist()
 
-        force = context.get_discrete_state(self._force).get_value()
-        force = force + self._beta * (command - force)
-        magnitude = np.linalg.norm(force)
+        force = context.get_discrete_state(self._force).get_value().tolist()
+        beta = self._beta
+        force = [f + beta * ((c + gain * w) - f)
+                 for f, c, w in zip(force, command, noise)]
+        magnitude = norm(force)
         if magnitude > op.max_force:
-            force = force * (op.max_force / magnitude)
+            force = [f * (op.max_force / magnitude) for f in force]
         discrete_state.set_value(self._force, force)
 
-        v_last = context.get_discrete_state(self._velocity).get_value()
-        hand_acceleration = (v - v_last) / h
+        v_last = context.get_discrete_state(
+            self._velocity).get_value().tolist()
+        h, hand_mass = self._h, op.hand_mass
         discrete_state.set_value(self._velocity, v)
-        discrete_state.set_value(self._sensed,
-                                 force - op.hand_mass * hand_acceleration)
+        discrete_state.set_value(self._sensed, [
+            f - hand_mass * ((vi - vl) / h)
+            for f, vi, vl in zip(force, v, v_last)])
 
     def _calc_phase(self, context, output: BasicVector):
         plan = context.get_discrete_state(self._plan).get_value()
@@ -239,8 +262,8 @@ class HumanForceModel(LeafSystem):
 
     def _calc_spatial_force(self, context, output):
         f = context.get_discrete_state(self._sensed).get_value()
-        applied = ExternallyAppliedSpatialForce()
-        applied.body_index = self._body_index
-        applied.p_BoBq_B = self._p_BP
-        applied.F_Bq_W = SpatialForce(np.zeros(3), self._axes @ f)
-        output.set_value([applied])
+        # The output copies the list's value; the one force object is
+        # reused so that only its wrench changes per tick.
+        self._applied[0].F_Bq_W = SpatialForce(self._no_torque,
+                                               self._axes @ f)
+        output.set_value(self._applied)

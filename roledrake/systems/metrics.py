@@ -10,11 +10,11 @@ region (the paper's "collisions" of the laser point).
 
 from __future__ import annotations
 
-import numpy as np
+
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from roledrake.config import MetricsConfig
-from roledrake.task import TaskGeometry
+from roledrake.task import TaskGeometry, norm
 
 # Discrete state layout.
 THF, TJERK, VIOLATIONS, OUTSIDE, REACHED, TICKS = range(6)
@@ -71,10 +71,11 @@ class CooperationMetrics(LeafSystem):
             REACHED) > 0.5
 
     def _update(self, context, discrete_state):
-        totals = context.get_discrete_state(self._totals).get_value().copy()
-        p = self._panel.Eval(context)[:self._n]
-        totals[THF] += np.linalg.norm(self._f_h.Eval(context))
-        totals[TJERK] += np.linalg.norm(self._jerk.Eval(context))
+        # discrete_state starts as a copy of the current totals.
+        totals = discrete_state.get_mutable_value(self._totals)
+        p = self._panel.Eval(context)[:self._n].tolist()
+        totals[THF] += norm(self._f_h.Eval(context).tolist())
+        totals[TJERK] += norm(self._jerk.Eval(context).tolist())
         outside = not self._geometry.is_allowed(p)
         if outside and totals[OUTSIDE] < 0.5:
             totals[VIOLATIONS] += 1
@@ -82,7 +83,6 @@ class CooperationMetrics(LeafSystem):
         if self._geometry.reached(p):
             totals[REACHED] = 1.0
         totals[TICKS] += 1
-        discrete_state.set_value(self._totals, totals)
 
     def _calc_oes(self, context, output: BasicVector):
         totals = context.get_discrete_state(self._totals).get_value()

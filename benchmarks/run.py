@@ -1,0 +1,334 @@
+"""Where a roledrake run spends its time, on this machine.
+
+``python benchmarks/run.py`` prints, as markdown (``docs/performance.md``
+is this output):
+
+* microseconds per 1 kHz tick of (a) the bare station: the plant and its
+  arm controller (diff IK -> interpolator -> inverse dynamics), no
+  roledrake system, replaying the desired motion (``[p_d, v_d]``, sampled
+  every tick) that the admittance controller produced in the full run, so
+  that the differential IK solves the same problems; (b) the full
+  role-allocation diagram, episode 0 of the default scenario run by
+  ``EpisodeRunner`` (the runner's per-tick monitor included); (c) the same
+  with Meshcat drawing and recording the episode; and (b)/(a) — for the
+  arm and for the 1-DOF model. Each figure is the median of ``--repeat``
+  runs, (a) and (b) taken back to back;
+* the real-time factor of (b), the wall time of a full learning run
+  (``run_scenario``: build, 30 episodes), and ticks per second of a sweep
+  (``run_sweep``) with 1 and 2 worker processes;
+* a per-system breakdown of (b): every Python callback of every roledrake
+  system (and the runner's monitor) is wrapped in a timer that keeps its
+  exclusive time (time spent evaluating another timed callback upstream
+  counts for that one); what remains of the tick is Drake's C++: the plant,
+  SceneGraph, the differential IK, the C++ primitives and the framework's
+  event dispatch and caching. The timers themselves cost about a
+  microsecond per call, so the timed tick is slightly longer than (b).
+
+``--quick`` shortens every run so that the whole benchmark takes seconds
+(its figures are then only a smoke test).
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import dataclasses
+import functools
+import inspect
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import time
+from collections import defaultdict
+from importlib.metadata import version
+from pathlib import Path
+from typing import Callable, Dict, List, Optional
+
+import numpy as np
+from pydrake.systems.framework import EventStatus, LeafSystem
+from pydrake.trajectories import PiecewisePolynomial
+
+import roledrake
+from roledrake.config import Scenario, dump_scenario, load_scenario
+from roledrake.runner import EpisodeRunner
+from roledrake.sweep import run_scenario, run_sweep
+from roledrake.visualization import start_meshcat
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from station import time_station  # noqa: E402
+
+# Prefixes of the methods that roledrake systems hand to Drake as callbacks.
+CALLBACK_PREFIXES = ("_calc", "_update", "_step", "_publish", "_aim")
+
+
+@dataclasses.dataclass
+class Settings:
+    """How long each measurement runs."""
+
+    time_limit: Optional[float]  # s per timed episode (None: the task's)
+    learning_episodes: Optional[int]  # None: the scenario's
+    learning_time_limit: Optional[float]
+    sweep_runs: int
+    sweep_time_limit: float
+    repeat: int
+
+
+def scenario_for(task: str, time_limit: Optional[float] = None,
+                 episodes: Optional[int] = None) -> Scenario:
+    """The default scenario of ``task``, without recording."""
+    overrides = ["visualization.record=false"]
+    if time_limit is not None:
+        overrides.append(f"task.time_limit={time_limit}")
+    if episodes is not None:
+        overrides.append(f"episodes={episodes}")
+    return load_scenario(task=task, overrides=overrides)
+
+
+def record_desired_motion(scenario: Scenario) -> PiecewisePolynomial:
+    """Episode 0's admittance command, one sample per tick, as a
+    zero-order hold that gives the station at tick k the command it saw
+    at tick k in the full diagram."""
+    runner = EpisodeRunner(scenario)
+    system = runner.system
+    root = runner.simulator.get_mutable_context()
+    admittance_context = system.admittance.GetMyContextFromRoot(root)
+    metrics_context = system.metrics.GetMyContextFromRoot(root)
+    port = system.admittance.GetOutputPort("desired_motion")
+    times, samples = [], []
+
+    def monitor(context):  # called after Initialize and after every tick
+        times.append(context.get_time())
+        samples.append(port.Eval(admittance_context).copy())
+        if system.metrics.reached(metrics_context):
+            return EventStatus.ReachedTermination(system.diagram, "reached")
+        return EventStatus.DidNothing()
+
+    runner.simulator.set_monitor(monitor)
+    runner.run_episode(0)
+    h = scenario.time_step
+    # The command written at tick k is read by the station at tick k + 1;
+    # breaks half a tick early keep the lookup away from break points.
+    breaks = np.array(times) + 0.5 * h
+    breaks[0] = 0.0
+    return PiecewisePolynomial.ZeroOrderHold(
+        np.append(breaks, breaks[-1] + h), np.array(samples + samples[-1:]).T)
+
+
+def episode_tick_us(runner: EpisodeRunner, record: bool = False) -> float:
+    """Microseconds per tick of episode 0 on ``runner``."""
+    started = time.perf_counter()
+    result = runner.run_episode(0, record=record)
+    return (time.perf_counter() - started) / result.ticks * 1e6
+
+
+def tick_costs(task: str, settings: Settings) -> Dict[str, float]:
+    """(a), (b), (c) in microseconds per tick, medians of the repeats."""
+    scenario = scenario_for(task, settings.time_limit)
+    motion = record_desired_motion(scenario)
+    duration = motion.end_time() - scenario.time_step
+    runner = EpisodeRunner(scenario)
+    recorder = EpisodeRunner(scenario, meshcat=start_meshcat())
+    bare, full, recorded = [], [], []
+    for _ in range(settings.repeat):
+        bare.append(time_station(scenario.task, scenario.time_step,
+                                 duration=duration, motion=motion))
+        full.append(episode_tick_us(runner))
+        recorded.append(episode_tick_us(recorder, record=True))
+    return {"bare": statistics.median(bare),
+            "full": statistics.median(full),
+            "recorded": statistics.median(recorded),
+            "ticks": round(duration / scenario.time_step)}
+
+
+# ----------------------------------------------------------------------------
+# Per-system breakdown.
+
+
+def _roledrake_leaf_classes() -> List[type]:
+    import roledrake.diagram  # noqa: F401  (imports every system module)
+    found, pending = [], list(LeafSystem.__subclasses__())
+    while pending:
+        cls = pending.pop()
+        pending.extend(cls.__subclasses__())
+        if cls.__module__.startswith("roledrake."):
+            found.append(cls)
+    return found
+
+
+class CallbackTimers:
+    """Exclusive wall time of every roledrake callback, per system name."""
+
+    def __init__(self):
+        self.seconds: Dict[str, float] = defaultdict(float)
+        self.calls: Dict[str, int] = defaultdict(int)
+        self._children = [0.0]
+
+    def wrap(self, function: Callable, label: Callable) -> Callable:
+        """``function`` timed under ``label(self_argument)``."""
+        children, seconds, calls = self._children, self.seconds, self.calls
+
+        def timed(owner, *args):
+            children.append(0.0)
+            started = time.perf_counter()
+            try:
+                return function(owner, *args)
+            finally:
+                elapsed = time.perf_counter() - started
+                key = label(owner)
+                seconds[key] += elapsed - children.pop()
+                calls[key] += 1
+                children[-1] += elapsed
+        return timed
+
+    @contextlib.contextmanager
+    def patched(self):
+        """Systems constructed inside this block are timed."""
+        originals = []
+        names = {}
+
+        def system_name(system):
+            key = id(system)
+            if key not in names:
+                names[key] = system.get_name()
+            return names[key]
+
+        for cls in _roledrake_leaf_classes():
+            for name, member in list(vars(cls).items()):
+                if inspect.isfunction(member) and name.startswith(
+                        CALLBACK_PREFIXES):
+                    originals.append((cls, name, member))
+                    setattr(cls, name, self.wrap(member, system_name))
+        try:
+            yield
+        finally:
+            for cls, name, member in originals:
+                setattr(cls, name, member)
+
+
+def breakdown(task: str, settings: Settings) -> List[tuple]:
+    """Rows (part, us per tick) of one timed episode 0 of ``task``."""
+    timers = CallbackTimers()
+    scenario = scenario_for(task, settings.time_limit)
+    with timers.patched():
+        runner = EpisodeRunner(scenario)
+    # The runner's own per-tick termination check, timed.
+    monitor = timers.wrap(lambda runner, context: runner._monitor(context),
+                          lambda _: "runner monitor")
+    runner.simulator.set_monitor(functools.partial(monitor, runner))
+    timers.seconds.clear()
+    timers.calls.clear()
+    started = time.perf_counter()
+    ticks = runner.run_episode(0).ticks
+    total = (time.perf_counter() - started) / ticks * 1e6
+    rows = sorted(((name, seconds / ticks * 1e6)
+                   for name, seconds in timers.seconds.items()),
+                  key=lambda row: -row[1])
+    python = sum(us for _, us in rows)
+    return rows + [("Drake C++ (plant, diff IK, primitives, framework)",
+                    total - python), ("timed tick", total)]
+
+
+# ----------------------------------------------------------------------------
+# Runs and sweeps.
+
+
+def learning_run(task: str, settings: Settings) -> Dict[str, float]:
+    """Wall time (s) and ticks of a whole learning run in this process."""
+    scenario = scenario_for(task, settings.learning_time_limit,
+                            settings.learning_episodes)
+    result = run_scenario(dump_scenario(scenario))
+    return {"episodes": len(result.episodes),
+            "wall": result.wall_time,
+            "ticks": sum(e["ticks"] for e in result.episodes)}
+
+
+def sweep_rate(task: str, workers: int, settings: Settings) -> float:
+    """Ticks per second of ``run_sweep`` over ``sweep_runs`` seeds (pool
+    start and diagram builds included)."""
+    scenarios = [load_scenario(task=task, overrides=[
+        f"seed={seed}", "episodes=1",
+        f"task.time_limit={settings.sweep_time_limit}",
+        "visualization.record=false"])
+        for seed in range(settings.sweep_runs)]
+    started = time.perf_counter()
+    results = run_sweep(scenarios, workers=workers)
+    wall = time.perf_counter() - started
+    return sum(e["ticks"] for r in results for e in r.episodes) / wall
+
+
+# ----------------------------------------------------------------------------
+# Report.
+
+
+def machine() -> List[str]:
+    """Lines naming the machine and the software."""
+    cpu = platform.processor() or "unknown CPU"
+    with contextlib.suppress(OSError, subprocess.SubprocessError):
+        for line in subprocess.run(["lscpu"], capture_output=True,
+                                   text=True, check=True).stdout.splitlines():
+            if line.startswith("Model name:"):
+                cpu = line.split(":", 1)[1].strip()
+    load = os.getloadavg()
+    return [f"- CPU: {cpu}, {os.cpu_count()} logical CPUs "
+            f"(load average at the end {load[0]:.2f}, {load[1]:.2f}, "
+            f"{load[2]:.2f})",
+            f"- Python {platform.python_version()}, drake "
+            f"{version('drake')}, numpy {np.__version__}, roledrake "
+            f"{version('roledrake')} from {Path(roledrake.__file__).parent}"]
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true",
+                        help="tiny runs (seconds): a smoke test only")
+    parser.add_argument("--repeat", type=int, default=3,
+                        help="repeats of each per-tick figure (median)")
+    args = parser.parse_args(argv)
+    if args.quick:
+        settings = Settings(time_limit=0.1, learning_episodes=2,
+                            learning_time_limit=0.05, sweep_runs=2,
+                            sweep_time_limit=0.05, repeat=1)
+    else:
+        settings = Settings(time_limit=None, learning_episodes=None,
+                            learning_time_limit=None, sweep_runs=4,
+                            sweep_time_limit=2.0, repeat=args.repeat)
+    out = print
+    out("## Per 1 kHz tick (median of %d, µs)\n" % settings.repeat)
+    out("| model | (a) bare station | (b) full diagram | (c) full + "
+        "Meshcat recording | (b)/(a) | real-time factor of (b) | "
+        "ticks per run |")
+    out("|---|---|---|---|---|---|---|")
+    for task in ("arm", "one_dof"):
+        costs = tick_costs(task, settings)
+        out(f"| {task} | {costs['bare']:.0f} | {costs['full']:.0f} | "
+            f"{costs['recorded']:.0f} | "
+            f"{costs['full'] / costs['bare']:.2f} | "
+            f"{1000.0 / costs['full']:.2f} | {costs['ticks']} |")
+    out("\n## Learning run and sweep\n")
+    run = learning_run("arm", settings)
+    out("| figure | value |")
+    out("|---|---|")
+    out(f"| arm learning run, {run['episodes']} episodes "
+        f"({run['ticks']} ticks), wall time incl. build | "
+        f"{run['wall']:.1f} s ({run['wall'] / run['ticks'] * 1e6:.0f} "
+        f"µs/tick) |")
+    for workers in (1, 2):
+        rate = sweep_rate("arm", workers, settings)
+        out(f"| arm sweep, {settings.sweep_runs} runs of "
+            f"{settings.sweep_time_limit} s, {workers} worker process"
+            f"{'es' if workers > 1 else ''} | {rate:.0f} ticks/s |")
+    for task in ("arm", "one_dof"):
+        out(f"\n## Breakdown of (b), {task}: exclusive time per tick\n")
+        out("| part | µs/tick |")
+        out("|---|---|")
+        for name, us in breakdown(task, settings):
+            out(f"| {name} | {us:.1f} |")
+    out("\n## Machine\n")
+    for line in machine():
+        out(line)
+
+
+if __name__ == "__main__":
+    main()

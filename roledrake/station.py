@@ -1059,7 +1059,7 @@ def analyze_arm_path(station: Station, num_samples: int = 61) -> ArmPathReport:
 
 
 # ----------------------------------------------------------------------------
-# Test motions and timing.
+# Test motions.
 
 
 def minimum_jerk_motion(points: Sequence[Sequence[float]],
@@ -1088,36 +1088,3 @@ def minimum_jerk_motion(points: Sequence[Sequence[float]],
         t0 += duration
     return PiecewisePolynomial.CubicHermite(
         np.array(times), np.array(positions).T, np.array(velocities).T)
-
-
-def time_station(task: Union[ArmTaskConfig, OneDofTaskConfig],
-                 time_step: float = 0.001, duration: float = 2.0,
-                 evaluate_panel_state: bool = True, **options) -> float:
-    """Wall-clock microseconds per control tick of the station alone.
-
-    Builds the station (``options`` go to :func:`add_station`), drives it
-    with a minimum-jerk motion from ``task.start`` to ``task.entrance`` over
-    ``duration`` s from a C++ TrajectorySource, evaluates
-    ``panel_state_output`` every tick (a C++ VectorLogSink) if
-    ``evaluate_panel_state``, and times ``Simulator.AdvanceTo(duration)``.
-    """
-    import time
-    from pydrake.systems.analysis import Simulator
-    from pydrake.systems.primitives import LogVectorOutput, TrajectorySource
-    builder = DiagramBuilder()
-    station = add_station(builder, task, time_step, **options)
-    source = builder.AddSystem(TrajectorySource(
-        minimum_jerk_motion([task.start, task.entrance], [duration]),
-        output_derivative_order=1, zero_derivatives_beyond_limits=True))
-    source.set_name("desired_motion_source")
-    builder.Connect(source.get_output_port(), station.desired_motion_input)
-    if evaluate_panel_state:
-        LogVectorOutput(station.panel_state_output, builder,
-                        publish_period=time_step).set_name("panel_state_log")
-    diagram = builder.Build()
-    simulator = Simulator(diagram)
-    station.set_initial_conditions(simulator.get_mutable_context())
-    simulator.Initialize()
-    start = time.perf_counter()
-    simulator.AdvanceTo(duration)
-    return (time.perf_counter() - start) / (duration / time_step) * 1e6

@@ -19,15 +19,22 @@ def _same(a, b):
     np.testing.assert_array_equal(a.q_table, b.q_table)
 
 
-def test_process_pool_matches_serial():
+def test_process_pool_and_dask_match_serial():
+    from distributed import Client, LocalCluster
     scenarios = _scenarios()
     serial = [run_scenario(dump_scenario(s), keep_series=1)
               for s in scenarios]
     pooled = run_sweep(scenarios, workers=2, keep_series=1)
-    for a, b in zip(serial, pooled):
-        _same(a, b)
-        np.testing.assert_array_equal(a.series[0]["alpha"],
-                                      b.series[0]["alpha"])
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster, \
+            Client(cluster) as client:
+        on_dask = run_sweep(scenarios, executor=client.get_executor(),
+                            keep_series=1)
+    for a, b, c in zip(serial, pooled, on_dask):
+        for other in (b, c):
+            _same(a, other)
+            np.testing.assert_array_equal(a.series[0]["alpha"],
+                                          other.series[0]["alpha"])
     assert serial[0].episodes[0]["oes"] != serial[1].episodes[0]["oes"]
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from pydrake.symbolic import Formula, logical_and, logical_or, sqrt
 
 from roledrake.config import TaskConfig
 
@@ -69,6 +70,28 @@ class TaskGeometry:
     def reached(self, p) -> bool:
         """True once P is within the target tolerance."""
         return norm([x - g for x, g in zip(_floats(p), self._target)]
+                    ) <= self.tolerance
+
+    # The same two checks as symbolic Formulas of P's coordinates (a list
+    # of pydrake.symbolic Variables or Expressions), for C++ systems such
+    # as SymbolicVectorSystem.
+
+    def allowed_formula(self, p) -> Formula:
+        """:meth:`is_allowed` as a Formula of ``p``."""
+        in_low = logical_and(*[low <= x for x, low in zip(p, self._low_min)],
+                             *[x <= high for x, high in
+                               zip(p, self._low_max)])
+        offset = [x - e for x, e in zip(p, self._entrance)]
+        along = sum(o * a for o, a in zip(offset, self._axis))
+        across = sqrt(sum((o - along * a) ** 2
+                          for o, a in zip(offset, self._axis)))
+        in_opening = logical_and(along >= 0.0, along <= self.corridor_end,
+                                 across <= self.half_width)
+        return logical_or(in_low, in_opening)
+
+    def reached_formula(self, p) -> Formula:
+        """:meth:`reached` as a Formula of ``p``."""
+        return sqrt(sum((x - g) ** 2 for x, g in zip(p, self._target))
                     ) <= self.tolerance
 
 

@@ -1,22 +1,25 @@
 """The optimised 1 kHz path computes the same trajectory as a plain build.
 
 The reference is the same diagram (``make_diagram``) with the three
-systems whose 1 kHz callbacks were optimised for speed replaced by
+systems whose 1 kHz path was optimised for speed replaced by
 straightforward numpy versions written here: the operator
 (``HumanForceModel._update`` / ``_calc_spatial_force``: whole-array numpy,
 a fresh copy of every state group, a fresh force object each tick), the
-metrics (``CooperationMetrics._update`` with numpy region checks) and the
-arm's panel sensor (the panel body's pose and velocity shifted to P in
-numpy, instead of reading frame P). Both diagrams run the same short
-episode with the same seed; the trajectories (panel position and velocity,
-f_h, alpha, the admittance command at 100 Hz) and the episode totals (THF,
-TJerk, OES, violations, ticks) must agree:
+metrics (a Python LeafSystem with numpy region checks, where the library's
+is a C++ SymbolicVectorSystem) and the arm's panel sensor (the panel
+body's pose and velocity shifted to P in numpy, where the library reads
+frame P). Both diagrams run the same short episode with the same seed; the
+trajectories (panel position and velocity, f_h, alpha, the admittance
+command and its jerk at 100 Hz) and the episode totals (THF, TJerk, OES,
+violations, ticks) must agree:
 
-* 1-DOF: exactly (every optimised operation is the same float operation on
-  one axis);
-* arm: to rtol 1e-9 (the 3-vector norms are summed in another order, so
-  the two differ in the last bits, and the closed loop carries that on; a
-  real change of the model shows up at 1e-3 or more).
+* 1-DOF: exactly (on one axis every norm is an absolute value, and the
+  run happens to be bit-identical; a tolerance would be needed only if a
+  last-bit difference in OES changed a tie in the Q-table);
+* arm: to rtol 1e-9 (3-vector norms, P's velocity and the OES weights are
+  computed in another order, so the two differ in the last bits and the
+  closed loop carries that on; a real change of the model shows up at
+  1e-4 or more, as a 0.01 % change of the hand mass does).
 """
 
 import numpy as np
@@ -29,10 +32,10 @@ import roledrake.diagram
 import roledrake.station
 from roledrake.config import load_scenario
 from roledrake.runner import EpisodeRunner
-from roledrake.systems import CooperationMetrics, HumanForceModel
+from roledrake.systems import HumanForceModel
 from roledrake.systems.human import minimum_jerk
-from roledrake.systems.metrics import (OUTSIDE, REACHED, TICKS, TJERK, THF,
-                                       VIOLATIONS)
+from roledrake.systems.metrics import (OUTSIDE, REACHED, THF, TICKS, TJERK,
+                                       TOTAL_NAMES, VIOLATIONS, oes)
 
 
 class ReferenceHuman(HumanForceModel):
@@ -95,8 +98,25 @@ def _allowed(geometry, p):
         offset - along * geometry.axis) <= geometry.half_width)
 
 
-class ReferenceMetrics(CooperationMetrics):
-    """The metrics' tick in plain numpy."""
+class ReferenceMetrics(LeafSystem):
+    """The metrics as a Python LeafSystem in plain numpy."""
+
+    def __init__(self, config, geometry, time_step):
+        super().__init__()
+        n = geometry.dim
+        self._config, self._geometry, self._n = config, geometry, n
+        self._f_h = self.DeclareVectorInputPort("f_h", n)
+        self._jerk = self.DeclareVectorInputPort("jerk", n)
+        self._panel = self.DeclareVectorInputPort("panel_state", 2 * n)
+        self._totals = self.DeclareDiscreteState(TICKS + 1)
+        self.DeclarePeriodicDiscreteUpdateEvent(time_step, 0.0, self._update)
+        self.DeclareVectorOutputPort("oes", 1, self._calc_oes)
+        self.DeclareVectorOutputPort("totals", len(TOTAL_NAMES),
+                                     self._calc_totals)
+
+    def reached(self, context):
+        return context.get_discrete_state(self._totals).GetAtIndex(
+            REACHED) > 0.5
 
     def _update(self, context, discrete_state):
         totals = context.get_discrete_state(self._totals).get_value().copy()
@@ -112,6 +132,19 @@ class ReferenceMetrics(CooperationMetrics):
             totals[REACHED] = 1.0
         totals[TICKS] += 1
         discrete_state.set_value(self._totals, totals)
+
+    def _oes(self, context):
+        totals = context.get_discrete_state(self._totals).get_value()
+        return oes(totals[THF], totals[TJERK], self._config)
+
+    def _calc_oes(self, context, output):
+        output.SetAtIndex(0, self._oes(context))
+
+    def _calc_totals(self, context, output):
+        totals = context.get_discrete_state(self._totals).get_value()
+        output.SetFromVector([totals[THF], totals[TJERK], self._oes(context),
+                              totals[VIOLATIONS], totals[REACHED],
+                              totals[TICKS]])
 
 
 class ReferencePanelState(LeafSystem):

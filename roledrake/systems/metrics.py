@@ -6,15 +6,21 @@ paper sums them. OES = w1 THF / force_scale + w2 TJerk / jerk_scale
 summed over one allocator period is minus the reward of Eq. 10. Boundary
 violations count each time the panel reference point leaves the allowed
 region (the paper's "collisions" of the laser point).
+
+The bookkeeping runs every control tick, so it is a C++
+``SymbolicVectorSystem`` (a discrete update of six numbers), not Python.
 """
 
 from __future__ import annotations
 
-
-from pydrake.systems.framework import BasicVector, LeafSystem
+import numpy as np
+from pydrake.symbolic import MakeVectorVariable, if_then_else, sqrt
+from pydrake.systems.framework import Context, Diagram, DiagramBuilder
+from pydrake.systems.primitives import (MatrixGain, Multiplexer,
+                                        SymbolicVectorSystem)
 
 from roledrake.config import MetricsConfig
-from roledrake.task import TaskGeometry, norm
+from roledrake.task import TaskGeometry
 
 # Discrete state layout.
 THF, TJERK, VIOLATIONS, OUTSIDE, REACHED, TICKS = range(6)
@@ -27,7 +33,7 @@ def oes(thf: float, tjerk: float, config: MetricsConfig) -> float:
             + config.w2 * tjerk / config.jerk_scale)
 
 
-class CooperationMetrics(LeafSystem):
+class CooperationMetrics(Diagram):
     """Running THF, TJerk, OES and boundary violations of one episode.
 
     Input ports:
@@ -40,6 +46,10 @@ class CooperationMetrics(LeafSystem):
         totals: [THF (N), TJerk (m/s^3), OES, violations, reached (0/1),
             ticks] so far.
 
+    Inside: a Multiplexer of the inputs, a discrete SymbolicVectorSystem
+    ``totals`` (state [THF, TJerk, violations, outside (0/1), reached
+    (0/1), ticks], period ``time_step``) and a MatrixGain for ``oes``.
+
     Args:
         config: weights and scales.
         geometry: the task's allowed region and target.
@@ -50,47 +60,45 @@ class CooperationMetrics(LeafSystem):
                  time_step: float):
         super().__init__()
         n = geometry.dim
-        self._config = config
-        self._geometry = geometry
-        self._f_h = self.DeclareVectorInputPort("f_h", n)
-        self._jerk = self.DeclareVectorInputPort("jerk", n)
-        self._panel = self.DeclareVectorInputPort("panel_state", 2 * n)
-        self._n = n
-        self._totals = self.DeclareDiscreteState(TICKS + 1)
-        self.DeclarePeriodicDiscreteUpdateEvent(time_step, 0.0, self._update)
-        ticket = {self.discrete_state_ticket(self._totals)}
-        self.DeclareVectorOutputPort("oes", 1, self._calc_oes,
-                                     prerequisites_of_calc=ticket)
-        self.DeclareVectorOutputPort("totals", len(TOTAL_NAMES),
-                                     self._calc_totals,
-                                     prerequisites_of_calc=ticket)
+        x = MakeVectorVariable(TICKS + 1, "totals")
+        u = MakeVectorVariable(4 * n, "u")  # [f_h, jerk, p, v]
+        f_h, jerk, p = list(u[:n]), list(u[n:2 * n]), list(u[2 * n:3 * n])
+        outside = if_then_else(geometry.allowed_formula(p), 0.0, 1.0)
+        update = [None] * (TICKS + 1)
+        update[THF] = x[THF] + sqrt(sum(f * f for f in f_h))
+        update[TJERK] = x[TJERK] + sqrt(sum(j * j for j in jerk))
+        # A violation is counted when P leaves the region.
+        update[VIOLATIONS] = x[VIOLATIONS] + outside * (1.0 - x[OUTSIDE])
+        update[OUTSIDE] = outside
+        update[REACHED] = if_then_else(geometry.reached_formula(p), 1.0,
+                                       x[REACHED])
+        update[TICKS] = x[TICKS] + 1.0
+        oes_row = [config.w1 / config.force_scale,
+                   config.w2 / config.jerk_scale]
+        output = [x[THF], x[TJERK],
+                  oes_row[0] * x[THF] + oes_row[1] * x[TJERK],
+                  x[VIOLATIONS], x[REACHED], x[TICKS]]
 
-    def reached(self, context) -> bool:
-        """True once the panel has come within the target tolerance."""
-        return context.get_discrete_state(self._totals).GetAtIndex(
-            REACHED) > 0.5
+        builder = DiagramBuilder()
+        inputs = builder.AddNamedSystem("inputs", Multiplexer([n, n, 2 * n]))
+        self._totals = builder.AddNamedSystem("totals", SymbolicVectorSystem(
+            state=x, input=u, dynamics=update, output=output,
+            time_period=time_step))
+        selector = np.zeros((1, len(TOTAL_NAMES)))
+        selector[0, TOTAL_NAMES.index("oes")] = 1.0
+        oes_gain = builder.AddNamedSystem("oes", MatrixGain(selector))
+        builder.Connect(inputs.get_output_port(),
+                        self._totals.get_input_port())
+        builder.Connect(self._totals.get_output_port(),
+                        oes_gain.get_input_port())
+        for index, name in enumerate(("f_h", "jerk", "panel_state")):
+            builder.ExportInput(inputs.get_input_port(index), name)
+        builder.ExportOutput(oes_gain.get_output_port(), "oes")
+        builder.ExportOutput(self._totals.get_output_port(), "totals")
+        builder.BuildInto(self)
 
-    def _update(self, context, discrete_state):
-        # discrete_state starts as a copy of the current totals.
-        totals = discrete_state.get_mutable_value(self._totals)
-        p = self._panel.Eval(context)[:self._n].tolist()
-        totals[THF] += norm(self._f_h.Eval(context).tolist())
-        totals[TJERK] += norm(self._jerk.Eval(context).tolist())
-        outside = not self._geometry.is_allowed(p)
-        if outside and totals[OUTSIDE] < 0.5:
-            totals[VIOLATIONS] += 1
-        totals[OUTSIDE] = float(outside)
-        if self._geometry.reached(p):
-            totals[REACHED] = 1.0
-        totals[TICKS] += 1
-
-    def _calc_oes(self, context, output: BasicVector):
-        totals = context.get_discrete_state(self._totals).get_value()
-        output.SetAtIndex(0, oes(totals[THF], totals[TJERK], self._config))
-
-    def _calc_totals(self, context, output: BasicVector):
-        totals = context.get_discrete_state(self._totals).get_value()
-        output.SetFromVector([
-            totals[THF], totals[TJERK],
-            oes(totals[THF], totals[TJERK], self._config),
-            totals[VIOLATIONS], totals[REACHED], totals[TICKS]])
+    def reached(self, context: Context) -> bool:
+        """True once the panel has come within the target tolerance
+        (``context``: this system's context)."""
+        return self.GetSubsystemContext(self._totals, context) \
+            .get_discrete_state_vector().GetAtIndex(REACHED) > 0.5

@@ -11,8 +11,10 @@ is this output):
   role-allocation diagram, episode 0 of the default scenario run by
   ``EpisodeRunner`` (the runner's per-tick monitor included); (c) the same
   with Meshcat drawing and recording the episode; and (b)/(a) — for the
-  arm and for the 1-DOF model. Each figure is the median of ``--repeat``
-  runs, (a) and (b) taken back to back;
+  arm and for the 1-DOF model; and (b) built with the plain numpy
+  reference systems of ``tests/test_equivalence.py`` (what the optimised
+  1 kHz path is checked against), to show what the optimisation gained.
+  Each figure is the best of ``--repeat`` runs, all taken in turn;
 * the real-time factor of (b), the wall time of a full learning run
   (``run_scenario``: build, 30 episodes), and ticks per second of a sweep
   (``run_sweep``) with 1 and 2 worker processes;
@@ -37,7 +39,6 @@ import functools
 import inspect
 import os
 import platform
-import statistics
 import subprocess
 import sys
 import time
@@ -52,6 +53,7 @@ from pydrake.trajectories import PiecewisePolynomial
 
 import roledrake
 from roledrake.config import Scenario, dump_scenario, load_scenario
+from roledrake.io import atomic_write_text
 from roledrake.runner import EpisodeRunner
 from roledrake.sweep import run_scenario, run_sweep
 from roledrake.visualization import start_meshcat
@@ -59,6 +61,10 @@ from roledrake.visualization import start_meshcat
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from station import time_station  # noqa: E402
 
+# The benchmark's part of docs/performance.md lies between these lines.
+BEGIN = "<!-- benchmark output begins -->"
+END = "<!-- benchmark output ends -->"
+DRAKE_CPP = "Drake C++ (plant, diff IK, primitives, framework)"
 # Prefixes of the methods that roledrake systems hand to Drake as callbacks.
 CALLBACK_PREFIXES = ("_calc", "_update", "_step", "_publish", "_aim")
 
@@ -123,23 +129,49 @@ def episode_tick_us(runner: EpisodeRunner, record: bool = False) -> float:
     return (time.perf_counter() - started) / result.ticks * 1e6
 
 
-def tick_costs(task: str, settings: Settings) -> Dict[str, float]:
-    """(a), (b), (c) in microseconds per tick, medians of the repeats."""
-    scenario = scenario_for(task, settings.time_limit)
-    motion = record_desired_motion(scenario)
-    duration = motion.end_time() - scenario.time_step
-    runner = EpisodeRunner(scenario)
-    recorder = EpisodeRunner(scenario, meshcat=start_meshcat())
-    bare, full, recorded = [], [], []
-    for _ in range(settings.repeat):
-        bare.append(time_station(scenario.task, scenario.time_step,
-                                 duration=duration, motion=motion))
-        full.append(episode_tick_us(runner))
-        recorded.append(episode_tick_us(recorder, record=True))
-    return {"bare": statistics.median(bare),
-            "full": statistics.median(full),
-            "recorded": statistics.median(recorded),
-            "ticks": round(duration / scenario.time_step)}
+@contextlib.contextmanager
+def plain_reference_systems():
+    """Diagrams built inside use the plain numpy systems of
+    ``tests/test_equivalence.py`` instead of the optimised ones."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+    try:
+        from test_equivalence import REFERENCE_SYSTEMS
+    finally:
+        sys.path.pop(0)
+    originals = [(module, name, getattr(module, name))
+                 for module, name, _ in REFERENCE_SYSTEMS]
+    try:
+        for module, name, reference in REFERENCE_SYSTEMS:
+            setattr(module, name, reference)
+        yield
+    finally:
+        for module, name, original in originals:
+            setattr(module, name, original)
+
+
+def tick_costs(scenario: Scenario, motion: PiecewisePolynomial,
+               repeat: int) -> Dict[str, float]:
+    """(a), (b), (c) and (b) built from the plain reference systems, in
+    microseconds per tick, each the best of ``repeat`` runs taken in turn
+    (the least disturbed by other jobs)."""
+    runners = {"full": EpisodeRunner(scenario),
+               "recorded": EpisodeRunner(scenario, meshcat=start_meshcat())}
+    with plain_reference_systems():
+        runners["plain"] = EpisodeRunner(scenario)
+    times = {"bare": [], **{name: [] for name in runners}}
+    for _ in range(repeat):
+        times["bare"].append(time_station(
+            scenario.task, scenario.time_step,
+            duration=replay_duration(motion, scenario), motion=motion))
+        for name, runner in runners.items():
+            times[name].append(episode_tick_us(
+                runner, record=name == "recorded"))
+    return {name: min(values) for name, values in times.items()}
+
+
+def replay_duration(motion: PiecewisePolynomial, scenario: Scenario) -> float:
+    """Simulated time (s) of the recorded episode."""
+    return motion.end_time() - scenario.time_step
 
 
 # ----------------------------------------------------------------------------
@@ -207,27 +239,50 @@ class CallbackTimers:
                 setattr(cls, name, member)
 
 
-def breakdown(task: str, settings: Settings) -> List[tuple]:
-    """Rows (part, us per tick) of one timed episode 0 of ``task``."""
+def _parts(timers: CallbackTimers, ticks: int, total: float
+           ) -> Dict[str, float]:
+    """Per-tick exclusive times (us), the C++ remainder and the total."""
+    parts = {name: seconds / ticks * 1e6
+             for name, seconds in timers.seconds.items()}
+    parts[DRAKE_CPP] = total - sum(parts.values())
+    parts["timed tick"] = total
+    return parts
+
+
+def timed_bare(scenario: Scenario, motion: PiecewisePolynomial
+               ) -> Dict[str, float]:
+    """The parts of one timed (a) run."""
     timers = CallbackTimers()
-    scenario = scenario_for(task, settings.time_limit)
+    duration = replay_duration(motion, scenario)
+    with timers.patched():
+        total = time_station(scenario.task, scenario.time_step,
+                             duration=duration, motion=motion)
+    return _parts(timers, round(duration / scenario.time_step), total)
+
+
+def timed_full(scenario: Scenario) -> Dict[str, float]:
+    """The parts of one timed (b) run, the runner's monitor included."""
+    timers = CallbackTimers()
     with timers.patched():
         runner = EpisodeRunner(scenario)
-    # The runner's own per-tick termination check, timed.
     monitor = timers.wrap(lambda runner, context: runner._monitor(context),
                           lambda _: "runner monitor")
     runner.simulator.set_monitor(functools.partial(monitor, runner))
     timers.seconds.clear()
-    timers.calls.clear()
     started = time.perf_counter()
     ticks = runner.run_episode(0).ticks
-    total = (time.perf_counter() - started) / ticks * 1e6
-    rows = sorted(((name, seconds / ticks * 1e6)
-                   for name, seconds in timers.seconds.items()),
-                  key=lambda row: -row[1])
-    python = sum(us for _, us in rows)
-    return rows + [("Drake C++ (plant, diff IK, primitives, framework)",
-                    total - python), ("timed tick", total)]
+    return _parts(timers, ticks, (time.perf_counter() - started) / ticks
+                  * 1e6)
+
+
+def breakdown(scenario: Scenario, motion: PiecewisePolynomial
+              ) -> List[tuple]:
+    """Rows (part, us per tick in (a) or None, in (b) or None)."""
+    bare, full = timed_bare(scenario, motion), timed_full(scenario)
+    names = sorted(set(bare) | set(full), key=lambda name: (
+        name in (DRAKE_CPP, "timed tick"), name == "timed tick",
+        -full.get(name, 0.0)))
+    return [(name, bare.get(name), full.get(name)) for name in names]
 
 
 # ----------------------------------------------------------------------------
@@ -279,12 +334,19 @@ def machine() -> List[str]:
             f"{version('roledrake')} from {Path(roledrake.__file__).parent}"]
 
 
+def _cell(value: Optional[float]) -> str:
+    return "–" if value is None else f"{value:.1f}"
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true",
                         help="tiny runs (seconds): a smoke test only")
+    parser.add_argument("--update", type=Path, metavar="FILE",
+                        help="also write the output into FILE between "
+                        f"the lines {BEGIN!r} and {END!r}")
     parser.add_argument("--repeat", type=int, default=3,
-                        help="repeats of each per-tick figure (median)")
+                        help="repeats of each per-tick figure (best)")
     args = parser.parse_args(argv)
     if args.quick:
         settings = Settings(time_limit=0.1, learning_episodes=2,
@@ -294,18 +356,29 @@ def main(argv=None) -> None:
         settings = Settings(time_limit=None, learning_episodes=None,
                             learning_time_limit=None, sweep_runs=4,
                             sweep_time_limit=2.0, repeat=args.repeat)
-    out = print
-    out("## Per 1 kHz tick (median of %d, µs)\n" % settings.repeat)
+    lines = []
+
+    def out(line: str) -> None:
+        print(line, flush=True)
+        lines.append(line)
+
+    out("## Per 1 kHz tick (best of %d, µs)\n" % settings.repeat)
     out("| model | (a) bare station | (b) full diagram | (c) full + "
         "Meshcat recording | (b)/(a) | real-time factor of (b) | "
-        "ticks per run |")
-    out("|---|---|---|---|---|---|---|")
+        "(b) with the plain reference systems | ticks per run |")
+    out("|---|---|---|---|---|---|---|---|")
+    episodes = {}
     for task in ("arm", "one_dof"):
-        costs = tick_costs(task, settings)
+        scenario = scenario_for(task, settings.time_limit)
+        motion = record_desired_motion(scenario)
+        episodes[task] = scenario, motion
+        costs = tick_costs(scenario, motion, settings.repeat)
+        ticks = round(replay_duration(motion, scenario) / scenario.time_step)
         out(f"| {task} | {costs['bare']:.0f} | {costs['full']:.0f} | "
             f"{costs['recorded']:.0f} | "
             f"{costs['full'] / costs['bare']:.2f} | "
-            f"{1000.0 / costs['full']:.2f} | {costs['ticks']} |")
+            f"{1000.0 / costs['full']:.2f} | {costs['plain']:.0f} | "
+            f"{ticks} |")
     out("\n## Learning run and sweep\n")
     run = learning_run("arm", settings)
     out("| figure | value |")
@@ -319,15 +392,27 @@ def main(argv=None) -> None:
         out(f"| arm sweep, {settings.sweep_runs} runs of "
             f"{settings.sweep_time_limit} s, {workers} worker process"
             f"{'es' if workers > 1 else ''} | {rate:.0f} ticks/s |")
-    for task in ("arm", "one_dof"):
-        out(f"\n## Breakdown of (b), {task}: exclusive time per tick\n")
-        out("| part | µs/tick |")
-        out("|---|---|")
-        for name, us in breakdown(task, settings):
-            out(f"| {name} | {us:.1f} |")
+    for task, (scenario, motion) in episodes.items():
+        out(f"\n## Breakdown, {task}: exclusive time per tick (µs)\n")
+        out("| part | (a) bare station | (b) full diagram |")
+        out("|---|---|---|")
+        for name, bare, full in breakdown(scenario, motion):
+            out(f"| {name} | {_cell(bare)} | {_cell(full)} |")
     out("\n## Machine\n")
     for line in machine():
         out(line)
+    if args.update is not None:
+        replace_between_markers(args.update, "\n".join(lines))
+
+
+def replace_between_markers(path: Path, text: str) -> None:
+    """Puts ``text`` between the BEGIN and END lines of ``path``."""
+    document = path.read_text()
+    head, found, rest = document.partition(BEGIN)
+    _, found_end, tail = rest.partition(END)
+    if not (found and found_end):
+        raise ValueError(f"{path}: needs the lines {BEGIN} and {END}")
+    atomic_write_text(path, f"{head}{BEGIN}\n{text}\n{END}{tail}")
 
 
 if __name__ == "__main__":

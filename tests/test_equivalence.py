@@ -170,6 +170,15 @@ class ReferencePanelState(LeafSystem):
             V_WB.translational() + np.cross(V_WB.rotational(), r)]))
 
 
+# Where make_diagram finds each optimised system, and its plain stand-in
+# (also used by benchmarks/run.py to time the plain build).
+REFERENCE_SYSTEMS = (
+    (roledrake.diagram, "HumanForceModel", ReferenceHuman),
+    (roledrake.diagram, "CooperationMetrics", ReferenceMetrics),
+    (roledrake.station, "PanelPointState", ReferencePanelState),
+)
+
+
 def _episode(scenario):
     runner = EpisodeRunner(scenario)
     result = runner.run_episode(0)
@@ -187,12 +196,8 @@ def test_optimised_diagram_matches_plain_reference(monkeypatch, task,
         f"task.time_limit={time_limit}", "visualization.record=false"])
     system, optimised, optimised_logs = _episode(scenario)
     assert type(system.human) is HumanForceModel
-    monkeypatch.setattr(roledrake.diagram, "HumanForceModel",
-                        ReferenceHuman)
-    monkeypatch.setattr(roledrake.diagram, "CooperationMetrics",
-                        ReferenceMetrics)
-    monkeypatch.setattr(roledrake.station, "PanelPointState",
-                        ReferencePanelState)
+    for module, name, reference in REFERENCE_SYSTEMS:
+        monkeypatch.setattr(module, name, reference)
     system, reference, reference_logs = _episode(scenario)
     assert isinstance(system.human, ReferenceHuman)
     assert isinstance(system.metrics, ReferenceMetrics)

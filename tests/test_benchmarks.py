@@ -1,0 +1,35 @@
+"""The benchmark runs from one command and prints every figure."""
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+BENCHMARKS = Path(__file__).resolve().parent.parent / "benchmarks"
+
+
+def test_quick_benchmark_prints_every_figure():
+    out = subprocess.run(
+        [sys.executable, str(BENCHMARKS / "run.py"), "--quick"],
+        capture_output=True, text=True, check=True, timeout=300).stdout
+    number = r"(\d+(?:\.\d+)?)"
+    for task in ("arm", "one_dof"):
+        row = re.search(rf"^\| {task} \| {number} \| {number} \| {number} "
+                        rf"\| {number} \| {number} \| {number} \| \d+ \|$",
+                        out, re.M)
+        assert row, out
+        bare, full, recorded, ratio, realtime, plain = map(float,
+                                                           row.groups())
+        assert 0 < bare < full and recorded > 0 and plain > 0
+        assert abs(ratio - full / bare) < 0.01 * ratio + 0.01
+        assert abs(realtime - 1000.0 / full) < 0.01 * realtime + 0.01
+        breakdown = out.split(f"Breakdown, {task}")[1]
+        assert re.search(rf"^\| human \| – \| {number} \|$", breakdown,
+                         re.M), breakdown
+        assert re.search(rf"^\| Drake C\+\+ .* \| -?{number} \| "
+                         rf"-?{number} \|$", breakdown, re.M), breakdown
+    assert re.search(rf"arm learning run, 2 episodes .* \| {number} s",
+                     out)
+    for workers in ("1 worker process", "2 worker processes"):
+        assert re.search(rf"{workers} \| {number} ticks/s", out), out
+    assert "drake 1.51.1" in out

@@ -275,10 +275,14 @@ def timed_full(scenario: Scenario) -> Dict[str, float]:
                   * 1e6)
 
 
-def breakdown(scenario: Scenario, motion: PiecewisePolynomial
-              ) -> List[tuple]:
-    """Rows (part, us per tick in (a) or None, in (b) or None)."""
-    bare, full = timed_bare(scenario, motion), timed_full(scenario)
+def breakdown(scenario: Scenario, motion: PiecewisePolynomial,
+              repeat: int) -> List[tuple]:
+    """Rows (part, us per tick in (a) or None, in (b) or None), from the
+    fastest of ``repeat`` timed runs of each."""
+    runs = [(timed_bare(scenario, motion), timed_full(scenario))
+            for _ in range(repeat)]
+    bare = min((run[0] for run in runs), key=lambda p: p["timed tick"])
+    full = min((run[1] for run in runs), key=lambda p: p["timed tick"])
     names = sorted(set(bare) | set(full), key=lambda name: (
         name in (DRAKE_CPP, "timed tick"), name == "timed tick",
         -full.get(name, 0.0)))
@@ -290,12 +294,14 @@ def breakdown(scenario: Scenario, motion: PiecewisePolynomial
 
 
 def learning_run(task: str, settings: Settings) -> Dict[str, float]:
-    """Wall time (s) and ticks of a whole learning run in this process."""
+    """Wall and CPU time (s) and ticks of a whole learning run in this
+    process (CPU time is less sensitive to other jobs than wall time)."""
     scenario = scenario_for(task, settings.learning_time_limit,
                             settings.learning_episodes)
+    cpu = time.process_time()
     result = run_scenario(dump_scenario(scenario))
     return {"episodes": len(result.episodes),
-            "wall": result.wall_time,
+            "wall": result.wall_time, "cpu": time.process_time() - cpu,
             "ticks": sum(e["ticks"] for e in result.episodes)}
 
 
@@ -386,17 +392,19 @@ def main(argv=None) -> None:
     out(f"| arm learning run, {run['episodes']} episodes "
         f"({run['ticks']} ticks), wall time incl. build | "
         f"{run['wall']:.1f} s ({run['wall'] / run['ticks'] * 1e6:.0f} "
-        f"µs/tick) |")
+        f"µs/tick; CPU time of this process {run['cpu']:.1f} s) |")
     for workers in (1, 2):
         rate = sweep_rate("arm", workers, settings)
         out(f"| arm sweep, {settings.sweep_runs} runs of "
             f"{settings.sweep_time_limit} s, {workers} worker process"
             f"{'es' if workers > 1 else ''} | {rate:.0f} ticks/s |")
     for task, (scenario, motion) in episodes.items():
-        out(f"\n## Breakdown, {task}: exclusive time per tick (µs)\n")
+        out(f"\n## Breakdown, {task}: exclusive time per tick (µs, "
+            f"fastest of {settings.repeat} timed runs)\n")
         out("| part | (a) bare station | (b) full diagram |")
         out("|---|---|---|")
-        for name, bare, full in breakdown(scenario, motion):
+        for name, bare, full in breakdown(scenario, motion,
+                                          settings.repeat):
             out(f"| {name} | {_cell(bare)} | {_cell(full)} |")
     out("\n## Machine\n")
     for line in machine():

@@ -18,6 +18,7 @@ is this output):
 * the real-time factor of (b), the wall time of a full learning run
   (``run_scenario``: build, 30 episodes), and ticks per second of a sweep
   (``run_sweep``) with 1 and 2 worker processes;
+* single systems outside a diagram (``benchmarks/micro.py``);
 * a per-system breakdown of (b): every Python callback of every roledrake
   system (and the runner's monitor) is wrapped in a timer that keeps its
   exclusive time (time spent evaluating another timed callback upstream
@@ -59,6 +60,7 @@ from roledrake.sweep import run_scenario, run_sweep
 from roledrake.visualization import start_meshcat
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import micro  # noqa: E402
 from station import time_station  # noqa: E402
 
 # The benchmark's part of docs/performance.md lies between these lines.
@@ -406,6 +408,9 @@ def main(argv=None) -> None:
         for name, bare, full in breakdown(scenario, motion,
                                           settings.repeat):
             out(f"| {name} | {_cell(bare)} | {_cell(full)} |")
+    out("\n## Single systems outside a diagram (benchmarks/micro.py)\n")
+    for line in micro.table():
+        out(line)
     out("\n## Machine\n")
     for line in machine():
         out(line)

@@ -32,4 +32,9 @@ def test_quick_benchmark_prints_every_figure():
                      out)
     for workers in ("1 worker process", "2 worker processes"):
         assert re.search(rf"{workers} \| {number} ticks/s", out), out
+    for system in ("operator update, optimised",
+                   "metrics update, C++ SymbolicVectorSystem",
+                   "panel sensor, frame P (optimised)"):
+        assert re.search(rf"^\| {re.escape(system)} \| {number} \|$", out,
+                         re.M), out
     assert "drake 1.51.1" in out

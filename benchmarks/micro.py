@@ -1,0 +1,127 @@
+"""Cost of single systems, outside any diagram.
+
+``python benchmarks/micro.py`` prints microseconds per call (best of 5
+rounds of 2,000 calls) of:
+
+* a discrete update that does nothing, on ``HumanForceModel`` (the price
+  of calling Python from Drake's C++ at all);
+* the operator's update, optimised and plain (``tests/test_equivalence.py``);
+* the metrics' update: the C++ SymbolicVectorSystem of
+  ``CooperationMetrics`` against the plain Python LeafSystem;
+* the arm's panel sensor (``PanelPointState``) against the plain version.
+
+Updates are timed through ``EvalUniquePeriodicDiscreteUpdate`` with the
+context's time nudged between calls (so that nothing is cached), sensors
+through their output port with the input changed between calls.
+"""
+
+from __future__ import annotations
+
+import sys
+import timeit
+from pathlib import Path
+
+import numpy as np
+from pydrake.multibody.tree import BodyIndex
+from pydrake.systems.framework import DiagramBuilder
+
+from roledrake.config import load_scenario
+from roledrake.station import PanelPointState, add_station
+from roledrake.systems import CooperationMetrics, HumanForceModel
+from roledrake.task import TaskGeometry
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+from test_equivalence import (ReferenceHuman, ReferenceMetrics,  # noqa: E402
+                              ReferencePanelState)
+
+
+class IdleHuman(HumanForceModel):
+    """The operator with an update that does nothing."""
+
+    def _update(self, context, discrete_state):
+        pass
+
+
+def per_call_us(call) -> float:
+    """Best of 5 rounds of 2,000 calls, microseconds per call."""
+    return min(timeit.repeat(call, number=2000, repeat=5)) / 2000 * 1e6
+
+
+def update_us(system, context) -> float:
+    """One periodic discrete update, nothing cached."""
+    def call():
+        context.SetTime(context.get_time() + 1e-7)
+        system.EvalUniquePeriodicDiscreteUpdate(context)
+    return per_call_us(call)
+
+
+def human_us(cls, scenario, geometry) -> float:
+    human = cls(scenario.operator, geometry, scenario.time_step,
+                panel_body_index=BodyIndex(1), p_BP=np.zeros(3))
+    context = human.CreateDefaultContext()
+    human.GetInputPort("panel_state").FixValue(
+        context, np.r_[geometry.start + 0.01, 0.1, 0.1, 0.1])
+    human.GetInputPort("noise").FixValue(context, np.full(6, 0.3))
+    context.SetTime(0.05)
+    return update_us(human, context)
+
+
+def metrics_us(cls, scenario, geometry) -> float:
+    metrics = cls(scenario.metrics, geometry, scenario.time_step)
+    context = metrics.CreateDefaultContext()
+    metrics.GetInputPort("f_h").FixValue(context, np.ones(3))
+    metrics.GetInputPort("jerk").FixValue(context, np.ones(3))
+    metrics.GetInputPort("panel_state").FixValue(
+        context, np.r_[geometry.start, np.zeros(3)])
+    return update_us(metrics, context)
+
+
+def sensor_us(cls, station) -> float:
+    sensor = cls(station.plant, station.frame_P)
+    context = sensor.CreateDefaultContext()
+    state = np.r_[station.initial_positions, np.full(6, 0.1)]
+    port, output = sensor.get_input_port(), sensor.get_output_port()
+
+    def call():
+        state[0] += 1e-9
+        port.FixValue(context, state)
+        output.Eval(context)
+    return per_call_us(call)
+
+
+def rows():
+    """(system, us per call) of every measurement above."""
+    scenario = load_scenario(task="arm")
+    geometry = TaskGeometry(scenario.task)
+    station = add_station(DiagramBuilder(), scenario.task,
+                          scenario.time_step)
+    return [
+        ("empty Python update (HumanForceModel)",
+         human_us(IdleHuman, scenario, geometry)),
+        ("operator update, optimised", human_us(HumanForceModel, scenario,
+                                                geometry)),
+        ("operator update, plain numpy", human_us(ReferenceHuman, scenario,
+                                                  geometry)),
+        ("metrics update, C++ SymbolicVectorSystem",
+         metrics_us(CooperationMetrics, scenario, geometry)),
+        ("metrics update, plain Python LeafSystem",
+         metrics_us(ReferenceMetrics, scenario, geometry)),
+        ("panel sensor, frame P (optimised)",
+         sensor_us(PanelPointState, station)),
+        ("panel sensor, body shifted in numpy (plain)",
+         sensor_us(ReferencePanelState, station)),
+    ]
+
+
+def table() -> list:
+    """The measurements as markdown table lines."""
+    return ["| system (arm) | µs per call |", "|---|---|"] + [
+        f"| {name} | {us:.1f} |" for name, us in rows()]
+
+
+def main() -> None:
+    print("\n".join(table()))
+
+
+if __name__ == "__main__":
+    main()

@@ -26,6 +26,7 @@ import numpy as np
 import pytest
 from pydrake.multibody.math import SpatialForce
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce
+from pydrake.symbolic import MakeVectorVariable
 from pydrake.systems.framework import LeafSystem
 
 import roledrake.diagram
@@ -34,8 +35,17 @@ from roledrake.config import load_scenario
 from roledrake.runner import EpisodeRunner
 from roledrake.systems import HumanForceModel
 from roledrake.systems.human import minimum_jerk
-from roledrake.systems.metrics import (OUTSIDE, REACHED, THF, TICKS, TJERK,
-                                       TOTAL_NAMES, VIOLATIONS, oes)
+from roledrake.systems.metrics import (
+    OUTSIDE,
+    REACHED,
+    THF,
+    TICKS,
+    TJERK,
+    TOTAL_NAMES,
+    VIOLATIONS,
+    oes,
+)
+from roledrake.task import TaskGeometry
 
 
 class ReferenceHuman(HumanForceModel):
@@ -214,3 +224,26 @@ def test_optimised_diagram_matches_plain_reference(monkeypatch, task,
     assert optimised.violations == reference.violations
     # The run is long enough to exercise the role switching.
     assert np.ptp(optimised_logs["alpha"]) > 0
+
+
+@pytest.mark.parametrize("task", ["arm", "one_dof"])
+def test_symbolic_region_matches_float_checks(task):
+    """The metrics' C++ region test is the float one, on points near and
+    across every boundary."""
+    geometry = TaskGeometry(load_scenario(task=task).task)
+    p = MakeVectorVariable(geometry.dim, "p")
+    allowed = geometry.allowed_formula(list(p))
+    reached = geometry.reached_formula(list(p))
+    rng = np.random.default_rng(0)
+    corners = [geometry.start, geometry.entrance, geometry.target,
+               geometry.low_min, geometry.low_max]
+    points = [corner + rng.normal(0.0, scale, geometry.dim)
+              for corner in corners for scale in (0.005, 0.05, 0.3)
+              for _ in range(40)]
+    kinds = set()
+    for point in points:
+        env = dict(zip(p, point))
+        kinds.add((geometry.is_allowed(point), geometry.reached(point)))
+        assert allowed.Evaluate(env) == geometry.is_allowed(point), point
+        assert reached.Evaluate(env) == geometry.reached(point), point
+    assert len(kinds) == 3  # outside, allowed, reached all sampled

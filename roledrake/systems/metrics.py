@@ -28,7 +28,8 @@ TOTAL_NAMES = ("thf", "tjerk", "oes", "violations", "reached", "ticks")
 
 
 def oes(thf: float, tjerk: float, config: MetricsConfig) -> float:
-    """Overall evaluation score of Eq. 5 with normalising scales."""
+    """Overall evaluation score of Eq. 5 with normalising scales (floats
+    or symbolic Expressions)."""
     return (config.w1 * thf / config.force_scale
             + config.w2 * tjerk / config.jerk_scale)
 
@@ -73,10 +74,7 @@ class CooperationMetrics(Diagram):
         update[REACHED] = if_then_else(geometry.reached_formula(p), 1.0,
                                        x[REACHED])
         update[TICKS] = x[TICKS] + 1.0
-        oes_row = [config.w1 / config.force_scale,
-                   config.w2 / config.jerk_scale]
-        output = [x[THF], x[TJERK],
-                  oes_row[0] * x[THF] + oes_row[1] * x[TJERK],
+        output = [x[THF], x[TJERK], oes(x[THF], x[TJERK], config),
                   x[VIOLATIONS], x[REACHED], x[TICKS]]
 
         builder = DiagramBuilder()

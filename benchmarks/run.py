@@ -96,7 +96,7 @@ def scenario_for(task: str, time_limit: Optional[float] = None,
 
 def record_desired_motion(scenario: Scenario) -> PiecewisePolynomial:
     """Episode 0's admittance command, one sample per tick, as a
-    zero-order hold that gives the station at tick k the command it saw
+    zero-order hold that gives the station at tick k the command it read
     at tick k in the full diagram."""
     runner = EpisodeRunner(scenario)
     system = runner.system
@@ -116,9 +116,10 @@ def record_desired_motion(scenario: Scenario) -> PiecewisePolynomial:
     runner.simulator.set_monitor(monitor)
     runner.run_episode(0)
     h = scenario.time_step
-    # The command written at tick k is read by the station at tick k + 1;
-    # breaks half a tick early keep the lookup away from break points.
-    breaks = np.array(times) + 0.5 * h
+    # The monitor at t_k sees the command the station reads at t_k (the
+    # admittance state of the update at t_(k-1)); each sample holds from
+    # half a tick before its time, away from the break points.
+    breaks = np.array(times) - 0.5 * h
     breaks[0] = 0.0
     return PiecewisePolynomial.ZeroOrderHold(
         np.append(breaks, breaks[-1] + h), np.array(samples + samples[-1:]).T)

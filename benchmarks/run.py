@@ -173,8 +173,10 @@ def tick_costs(scenario: Scenario, motion: PiecewisePolynomial,
 
 
 def replay_duration(motion: PiecewisePolynomial, scenario: Scenario) -> float:
-    """Simulated time (s) of the recorded episode."""
-    return motion.end_time() - scenario.time_step
+    """Simulated time (s) of the recorded episode: its last sample's time
+    (the hold's last piece runs from half a tick before it to half a tick
+    after)."""
+    return motion.end_time() - 0.5 * scenario.time_step
 
 
 # ----------------------------------------------------------------------------

@@ -21,8 +21,11 @@ def test_quick_benchmark_prints_every_figure():
         bare, full, recorded, ratio, realtime, plain = map(float,
                                                            row.groups())
         assert 0 < bare < full and recorded > 0 and plain > 0
-        assert abs(ratio - full / bare) < 0.01 * ratio + 0.01
-        assert abs(realtime - 1000.0 / full) < 0.01 * realtime + 0.01
+        # The times are printed rounded to 1 us, the ratios to 0.01.
+        assert (full - 0.5) / (bare + 0.5) - 0.005 <= ratio \
+            <= (full + 0.5) / (bare - 0.5) + 0.005
+        assert 1000.0 / (full + 0.5) - 0.005 <= realtime \
+            <= 1000.0 / (full - 0.5) + 0.005
         breakdown = out.split(f"Breakdown, {task}")[1]
         assert re.search(rf"^\| human \| – \| {number} \|$", breakdown,
                          re.M), breakdown

@@ -7,7 +7,10 @@ and the metrics use it to count boundary violations (the paper's
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from pydrake.symbolic import Formula, logical_and, logical_or, sqrt
 
 from roledrake.config import TaskConfig
 
@@ -33,27 +36,70 @@ class TaskGeometry:
         self.opening_length = float(np.linalg.norm(axis))
         self.axis = axis / self.opening_length
         self.corridor_end = self.opening_length + task.overshoot_allowance
+        self._entrance, self._target = (self.entrance.tolist(),
+                                        self.target.tolist())
+        self._low_min, self._low_max = (self.low_min.tolist(),
+                                        self.low_max.tolist())
+        self._axis = self.axis.tolist()
 
     @property
     def dim(self) -> int:
         return self.start.size
 
-    def in_low_area(self, p: np.ndarray) -> bool:
-        return bool(np.all(p >= self.low_min) and np.all(p <= self.low_max))
+    # The checks below run every control tick on n = 1 or 3 coordinates:
+    # plain Python floats (math, zip), where numpy's per-call overhead
+    # would dominate.
 
-    def in_opening(self, p: np.ndarray) -> bool:
+    def in_low_area(self, p) -> bool:
+        return all(low <= x <= high for x, low, high in
+                   zip(_floats(p), self._low_min, self._low_max))
+
+    def in_opening(self, p) -> bool:
         """True inside the high-restricted corridor."""
-        offset = p - self.entrance
-        along = float(offset @ self.axis)
+        offset = [x - e for x, e in zip(_floats(p), self._entrance)]
+        along = sum(o * a for o, a in zip(offset, self._axis))
         if along < 0.0 or along > self.corridor_end:
             return False
-        across = offset - along * self.axis
-        return float(np.linalg.norm(across)) <= self.half_width
+        return norm([o - along * a for o, a in zip(offset, self._axis)]
+                    ) <= self.half_width
 
-    def is_allowed(self, p: np.ndarray) -> bool:
+    def is_allowed(self, p) -> bool:
         """True if P at ``p`` touches no boundary."""
         return self.in_low_area(p) or self.in_opening(p)
 
-    def reached(self, p: np.ndarray) -> bool:
+    def reached(self, p) -> bool:
         """True once P is within the target tolerance."""
-        return float(np.linalg.norm(p - self.target)) <= self.tolerance
+        return norm([x - g for x, g in zip(_floats(p), self._target)]
+                    ) <= self.tolerance
+
+    # The same two checks as symbolic Formulas of P's coordinates (a list
+    # of pydrake.symbolic Variables or Expressions), for C++ systems such
+    # as SymbolicVectorSystem.
+
+    def allowed_formula(self, p) -> Formula:
+        """:meth:`is_allowed` as a Formula of ``p``."""
+        in_low = logical_and(*[low <= x for x, low in zip(p, self._low_min)],
+                             *[x <= high for x, high in
+                               zip(p, self._low_max)])
+        offset = [x - e for x, e in zip(p, self._entrance)]
+        along = sum(o * a for o, a in zip(offset, self._axis))
+        across = sqrt(sum((o - along * a) ** 2
+                          for o, a in zip(offset, self._axis)))
+        in_opening = logical_and(along >= 0.0, along <= self.corridor_end,
+                                 across <= self.half_width)
+        return logical_or(in_low, in_opening)
+
+    def reached_formula(self, p) -> Formula:
+        """:meth:`reached` as a Formula of ``p``."""
+        return sqrt(sum((x - g) ** 2 for x, g in zip(p, self._target))
+                    ) <= self.tolerance
+
+
+def norm(values) -> float:
+    """Euclidean norm of a short list of floats."""
+    return math.sqrt(sum(value * value for value in values))
+
+
+def _floats(p):
+    """``p`` (array or sequence) as a list of floats."""
+    return p.tolist() if isinstance(p, np.ndarray) else list(p)

@@ -18,6 +18,10 @@ is this output):
 * the real-time factor of (b), the wall time of a full learning run
   (``run_scenario``: build, 30 episodes), and ticks per second of a sweep
   (``run_sweep``) with 1 and 2 worker processes;
+* memory growth (RSS) over 1,000 consecutive arm episodes in one process
+  (``roledrake.soak.soak``), each cut at ``soak_time_limit`` so that the
+  measurement covers 1,000 context resets, log clears and Q-table
+  carry-overs plus the ticks, in minutes rather than an hour;
 * single systems outside a diagram (``benchmarks/micro.py``);
 * a per-system breakdown of (b): every Python callback of every roledrake
   system (and the runner's monitor) is wrapped in a timer that keeps its
@@ -56,6 +60,7 @@ import roledrake
 from roledrake.config import Scenario, dump_scenario, load_scenario
 from roledrake.io import atomic_write_text
 from roledrake.runner import EpisodeRunner
+from roledrake.soak import soak
 from roledrake.sweep import run_scenario, run_sweep
 from roledrake.visualization import start_meshcat
 
@@ -80,6 +85,8 @@ class Settings:
     learning_time_limit: Optional[float]
     sweep_runs: int
     sweep_time_limit: float
+    soak_episodes: int
+    soak_time_limit: float  # s per soak episode
     repeat: int
 
 
@@ -362,11 +369,13 @@ def main(argv=None) -> None:
     if args.quick:
         settings = Settings(time_limit=0.1, learning_episodes=2,
                             learning_time_limit=0.05, sweep_runs=2,
-                            sweep_time_limit=0.05, repeat=1)
+                            sweep_time_limit=0.05, soak_episodes=5,
+                            soak_time_limit=0.02, repeat=1)
     else:
         settings = Settings(time_limit=None, learning_episodes=None,
                             learning_time_limit=None, sweep_runs=4,
-                            sweep_time_limit=2.0, repeat=args.repeat)
+                            sweep_time_limit=2.0, soak_episodes=1000,
+                            soak_time_limit=0.2, repeat=args.repeat)
     lines = []
 
     def out(line: str) -> None:
@@ -403,6 +412,14 @@ def main(argv=None) -> None:
         out(f"| arm sweep, {settings.sweep_runs} runs of "
             f"{settings.sweep_time_limit} s, {workers} worker process"
             f"{'es' if workers > 1 else ''} | {rate:.0f} ticks/s |")
+    memory = soak(scenario_for("arm", settings.soak_time_limit),
+                  settings.soak_episodes)
+    out(f"| arm memory, {memory.episodes} consecutive episodes of "
+        f"{settings.soak_time_limit} s in one process | RSS "
+        f"{memory.rss_start_mb:.1f} MB after episode 1, "
+        f"{memory.rss_end_mb:.1f} MB after episode {memory.episodes}: "
+        f"growth {memory.rss_growth_mb:+.1f} MB; {memory.failures} "
+        f"failures; {memory.wall_time:.0f} s |")
     for task, (scenario, motion) in episodes.items():
         out(f"\n## Breakdown, {task}: exclusive time per tick (µs, "
             f"fastest of {settings.repeat} timed runs)\n")

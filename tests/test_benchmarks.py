@@ -35,6 +35,8 @@ def test_quick_benchmark_prints_every_figure():
                      out)
     for workers in ("1 worker process", "2 worker processes"):
         assert re.search(rf"{workers} \| {number} ticks/s", out), out
+    assert re.search(rf"arm memory, 5 consecutive episodes .* growth "
+                     rf"[+-]{number} MB; 0 failures", out), out
     for system in ("operator update, optimised",
                    "metrics update, C++ SymbolicVectorSystem",
                    "panel sensor, frame P (optimised)"):

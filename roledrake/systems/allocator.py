@@ -100,6 +100,23 @@ class TabularRoleAllocator(LeafSystem):
         context.get_mutable_discrete_state(self._q).SetFromVector(
             q_table.ravel())
 
+    def _declare_episode(self, initial: np.ndarray, role_index: int) -> None:
+        """Declares the episode bookkeeping state (the role at
+        ``role_index``), the subclass's periodic ``_step`` (unless the role
+        is fixed) and the ``alpha`` output."""
+        self._role_index = role_index
+        self._episode = self.DeclareDiscreteState(initial)
+        if self._config.mode != "fixed":
+            self.DeclarePeriodicDiscreteUpdateEvent(self._config.period, 0.0,
+                                                    self._step)
+        self.DeclareVectorOutputPort(
+            "alpha", 1, self._calc_alpha,
+            prerequisites_of_calc={self.discrete_state_ticket(self._episode)})
+
+    def _calc_alpha(self, context, output: BasicVector):
+        output.SetAtIndex(0, context.get_discrete_state(
+            self._episode).GetAtIndex(self._role_index))
+
     def _refuse(self, context, reason: str) -> EventStatus:
         """Stops the episode with Q and the role unchanged."""
         return EventStatus.ReachedTermination(
@@ -129,14 +146,9 @@ class QLearningRoleAllocator(TabularRoleAllocator):
         self._state_in = self.DeclareVectorInputPort("state", 1)
         self._cost_in = self.DeclareVectorInputPort("cost", 1)
         self._uniform_in = self.DeclareVectorInputPort("uniform", 2)
-        self._episode = self.DeclareDiscreteState(np.array(
-            [0.0, self._initial_action, 0.0, self._initial_role, 0.0]))
-        if config.mode != "fixed":
-            self.DeclarePeriodicDiscreteUpdateEvent(config.period, 0.0,
-                                                    self._step)
-        self.DeclareVectorOutputPort(
-            "alpha", 1, self._calc_alpha,
-            prerequisites_of_calc={self.discrete_state_ticket(self._episode)})
+        self._declare_episode(np.array(
+            [0.0, self._initial_action, 0.0, self._initial_role, 0.0]),
+            _ROLE)
 
     def _step(self, context, discrete_state):
         episode = context.get_discrete_state(self._episode).get_value().copy()
@@ -183,7 +195,3 @@ class QLearningRoleAllocator(TabularRoleAllocator):
         episode[_LAST_COST], episode[_ROLE] = cost, self._actions[a_next]
         discrete_state.set_value(self._episode, episode)
         return None
-
-    def _calc_alpha(self, context, output: BasicVector):
-        output.SetAtIndex(0, context.get_discrete_state(
-            self._episode).GetAtIndex(_ROLE))

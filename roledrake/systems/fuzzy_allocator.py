@@ -26,7 +26,6 @@ import itertools
 from typing import Tuple
 
 import numpy as np
-from pydrake.systems.framework import BasicVector
 
 from roledrake.config import LearningConfig
 from roledrake.systems.allocator import TabularRoleAllocator, choose_action
@@ -94,13 +93,7 @@ class FuzzyQLearningRoleAllocator(TabularRoleAllocator):
         # [started, last cost, role, rules (R), strengths (R), actions (R)].
         episode = np.zeros(3 + 3 * self.max_rules)
         episode[_ROLE] = self._initial_role
-        self._episode = self.DeclareDiscreteState(episode)
-        if config.mode != "fixed":
-            self.DeclarePeriodicDiscreteUpdateEvent(config.period, 0.0,
-                                                    self._step)
-        self.DeclareVectorOutputPort(
-            "alpha", 1, self._calc_alpha,
-            prerequisites_of_calc={self.discrete_state_ticket(self._episode)})
+        self._declare_episode(episode, _ROLE)
 
     def _unpack(self, episode: np.ndarray):
         r = self.max_rules
@@ -168,7 +161,3 @@ class FuzzyQLearningRoleAllocator(TabularRoleAllocator):
         np.add.at(q, (last_rules, last_actions),
                   self._config.learning_rate * last_strengths * delta)
         return q
-
-    def _calc_alpha(self, context, output: BasicVector):
-        output.SetAtIndex(0, context.get_discrete_state(
-            self._episode).GetAtIndex(_ROLE))

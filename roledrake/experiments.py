@@ -18,8 +18,9 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from roledrake.config import PAPER_ACTIONS, Scenario, dump_scenario
-from roledrake.config import load_scenario, load_scenario_text
+from roledrake.config import (PAPER_ACTIONS, ConfigError, Scenario,
+                              dump_scenario, load_scenario,
+                              load_scenario_text)
 from roledrake.stats import (Estimate, mean_ci, paired_difference, pearson,
                              plateau_test, run_slopes, slope_ci)
 from roledrake.sweep import RunResult, run_sweep
@@ -135,6 +136,13 @@ PRESETS = {
 }
 
 
+# The default study plus every sensitivity setting on two seeds (about
+# 30 minutes on 2 idle cores).
+PRESETS["sensitivity"] = dataclasses.replace(
+    PRESETS["default"], name="sensitivity", sensitivity=ALL_SENSITIVITY,
+    sensitivity_seeds=(0, 1))
+
+
 @dataclasses.dataclass(frozen=True)
 class RunSpec:
     """One run: a task and the overrides on its defaults."""
@@ -226,12 +234,24 @@ class Plan:
         return [Cell(self.preset.sensitivity_task, "nominal", seed, extra)
                 for seed in self.preset.sensitivity_seeds]
 
+    def refusal(self, setting: Tuple[str, int]) -> Optional[str]:
+        """Why validation refuses a sensitivity setting (e.g. the coupled-
+        stability bound on the hand's mass, docs/reliability.md), or None
+        when it can run."""
+        cell = self.sensitivity_cells(setting)[0]
+        try:
+            self.learn(cell).scenario
+        except ConfigError as error:
+            return str(error)
+        return None
+
     def claim5_groups(self) -> List[Tuple[str, List[Cell]]]:
         """(algorithm, cells) evaluated against the fixed roles."""
         groups = [(algorithm, self.cells(task, algorithm))
                   for algorithm in ("crisp", "fuzzy")
                   for task in self.tasks(algorithm)]
-        settings = [None, *self.preset.sensitivity]
+        settings = [None, *(setting for setting in self.preset.sensitivity
+                            if self.refusal(setting) is None)]
         groups += [("crisp", self.sensitivity_cells(setting))
                    for setting in settings if self.preset.sensitivity]
         return groups
@@ -654,15 +674,21 @@ def sensitivity_table(study: Study) -> List[Dict[str, str]]:
     rows = []
     for setting in [None, *plan.preset.sensitivity]:
         cells = plan.sensitivity_cells(setting)
-        specs = [plan.learn(cell) for cell in cells]
-        measured_1, verdict_1, _ = claim_1(study, specs)
-        measured_5, verdict_5, _ = claim_5(study, cells, "crisp")
-        rows.append({
-            "setting": "baseline" if setting is None else
-            f"{setting[0]} {'low' if setting[1] == 0 else 'high'}",
-            "overrides": ", ".join(cells[0].extra) or "(defaults)",
-            "claim 1": verdict_1, "claim 1 numbers": measured_1,
-            "claim 5": verdict_5, "claim 5 numbers": measured_5})
+        row = {"setting": "baseline" if setting is None else
+               f"{setting[0]} {'low' if setting[1] == 0 else 'high'}",
+               "overrides": ", ".join(cells[0].extra) or "(defaults)"}
+        refused = None if setting is None else plan.refusal(setting)
+        if refused is not None:
+            not_run = f"not run: the config is refused ({refused})"
+            row.update({"claim 1": not_run, "claim 1 numbers": "",
+                        "claim 5": not_run, "claim 5 numbers": ""})
+        else:
+            specs = [plan.learn(cell) for cell in cells]
+            measured_1, verdict_1, _ = claim_1(study, specs)
+            measured_5, verdict_5, _ = claim_5(study, cells, "crisp")
+            row.update({"claim 1": verdict_1, "claim 1 numbers": measured_1,
+                        "claim 5": verdict_5, "claim 5 numbers": measured_5})
+        rows.append(row)
     return rows
 
 

@@ -13,9 +13,10 @@ sensitivity settings, in worker processes; then writes into --out:
 Verdicts are computed from the numbers by the rules printed under the
 table. Same preset and seeds give the same numbers.
 
-Run: python scripts/reproduce.py [--full | --tiny] [--workers 2]
-                                 [--out reproduction]
-The default preset takes about 15 minutes on 2 idle cores, --full several
+Run: python scripts/reproduce.py [--full | --sensitivity | --tiny]
+                                 [--workers 2] [--out reproduction]
+The default preset takes 12 minutes on 2 idle cores, --sensitivity (the
+default plus the sensitivity study on two seeds) about 30, --full several
 hours, --tiny (for tests) well under a minute.
 """
 
@@ -209,11 +210,15 @@ def main() -> None:
                       help="paper-scale preset (hours)")
     size.add_argument("--tiny", action="store_true",
                       help="tiny preset, for tests")
+    size.add_argument("--sensitivity", action="store_true",
+                      help="the default preset plus the sensitivity study "
+                      "on two seeds (about 30 min)")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--out", type=Path, default=Path("reproduction"))
     args = parser.parse_args()
-    preset = ex.PRESETS["full" if args.full else
-                        "tiny" if args.tiny else "default"]
+    name = next((name for name in ("full", "tiny", "sensitivity")
+                 if getattr(args, name)), "default")
+    preset = ex.PRESETS[name]
     started = time.perf_counter()
     with ProcessPoolExecutor(args.workers) as pool:
         study = ex.run_study(preset, pool)
@@ -235,7 +240,7 @@ def main() -> None:
     weights_figure(study, out)
 
     command = "python scripts/reproduce.py" + (
-        " --full" if args.full else " --tiny" if args.tiny else "")
+        "" if name == "default" else f" --{name}")
     claims = claims_markdown(ex.claims_table(study), preset, command)
     claims += ("\nWhy (greedy evaluation of the learned policy against the "
                "best fixed role; same operators and seeds):\n\n"

@@ -102,3 +102,13 @@ def test_tiny_claims_table_has_all_six_claims(tiny_run):
     assert re.search(r"^\| 5 \(fig12\S* \| 1-DOF \| fuzzy", table,
                      flags=re.M)
     assert re.search(r"total \d+ s", stdout)
+
+
+def test_sensitivity_settings_the_validator_refuses_are_not_run():
+    plan = ex.Plan(ex.PRESETS["sensitivity"])
+    assert "admittance.mass" in plan.refusal(("M_d", 0))
+    assert plan.refusal(("M_d", 1)) is None
+    run_extras = {cell.extra for _, cells in plan.claim5_groups()
+                  for cell in cells}
+    assert ex.SENSITIVITY["M_d"][1] in run_extras
+    assert ex.SENSITIVITY["M_d"][0] not in run_extras

@@ -137,7 +137,7 @@ PRESETS = {
 
 
 # The default study plus every sensitivity setting on two seeds (about
-# 30 minutes on 2 idle cores).
+# 40 minutes on 2 idle cores).
 PRESETS["sensitivity"] = dataclasses.replace(
     PRESETS["default"], name="sensitivity", sensitivity=ALL_SENSITIVITY,
     sensitivity_seeds=(0, 1))

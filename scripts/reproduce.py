@@ -16,7 +16,7 @@ table. Same preset and seeds give the same numbers.
 Run: python scripts/reproduce.py [--full | --sensitivity | --tiny]
                                  [--workers 2] [--out reproduction]
 The default preset takes 12 minutes on 2 idle cores, --sensitivity (the
-default plus the sensitivity study on two seeds) about 30, --full several
+default plus the sensitivity study on two seeds) about 40, --full several
 hours, --tiny (for tests) well under a minute.
 """
 
@@ -212,7 +212,7 @@ def main() -> None:
                       help="tiny preset, for tests")
     size.add_argument("--sensitivity", action="store_true",
                       help="the default preset plus the sensitivity study "
-                      "on two seeds (about 30 min)")
+                      "on two seeds (about 40 min)")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--out", type=Path, default=Path("reproduction"))
     args = parser.parse_args()

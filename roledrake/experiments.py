@@ -21,6 +21,7 @@ import numpy as np
 from roledrake.config import (PAPER_ACTIONS, ConfigError, Scenario,
                               dump_scenario, load_scenario,
                               load_scenario_text)
+from roledrake.results import comparison_window
 from roledrake.stats import (Estimate, mean_ci, paired_difference, pearson,
                              plateau_test, run_slopes, slope_ci)
 from roledrake.sweep import RunResult, run_sweep
@@ -350,7 +351,7 @@ def curves(study: Study, specs: Sequence[RunSpec], name: str) -> np.ndarray:
 def windows(episodes: int) -> Tuple[range, range, range]:
     """1-based first and last windows of the comparison (1-5, 26-30 for
     30 episodes) and the plateau window (25-30)."""
-    width = min(5, max(1, episodes // 2))
+    width = comparison_window(episodes)
     plateau = min(6, episodes)
     return (range(1, width + 1), range(episodes - width + 1, episodes + 1),
             range(episodes - plateau + 1, episodes + 1))

@@ -20,6 +20,13 @@ EPISODE_COLUMNS = ("episode", "thf", "tjerk", "oes", "completion_time",
                    "max_tracking_error", "status")
 
 
+def comparison_window(episodes: int, window: int = 5) -> int:
+    """Episodes in each of the first and last windows compared: ``window``,
+    shrunk to half the run (at least 1) when the run is shorter than two
+    windows."""
+    return max(1, min(window, episodes // 2))
+
+
 def learning_summary(results: Sequence[EpisodeResult],
                      window: int = 5) -> Dict[str, object]:
     """Did OES fall from the first ``window`` episodes to the last?
@@ -28,7 +35,7 @@ def learning_summary(results: Sequence[EpisodeResult],
     and mean alpha_1 over the first and the last ``window`` episodes; with
     fewer than 2 * window episodes the window shrinks to half the run.
     """
-    window = max(1, min(window, len(results) // 2))
+    window = comparison_window(len(results), window)
     summary: Dict[str, object] = {"episodes": len(results), "window": window}
     for name in ("oes", "thf", "tjerk", "completion_time", "mean_alpha"):
         values = np.array([getattr(r, name) for r in results], dtype=float)

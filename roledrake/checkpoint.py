@@ -166,13 +166,20 @@ def load_checkpoint(path: Union[str, Path],
         raise CheckpointError(f"{origin}: cannot be read "
                               f"({error.strerror})") from None
     state = decode(data, origin)
-    if scenario is not None and state.q_table.shape != q_table_shape(
-            scenario):
+    if scenario is not None:
+        check_q_table_shape(state, scenario, origin)
+    return state
+
+
+def check_q_table_shape(state: RunState, scenario: Scenario,
+                        origin: str = "checkpoint") -> None:
+    """Raises CheckpointError unless the saved Q-table has ``scenario``'s
+    states x actions."""
+    if state.q_table.shape != q_table_shape(scenario):
         raise CheckpointError(
             f"{origin}: Q-table shape {list(state.q_table.shape)} does not "
             f"match the scenario's {list(q_table_shape(scenario))} "
             f"(states x actions)")
-    return state
 
 
 def resume_mismatch(state: RunState, scenario: Scenario) -> Optional[str]:

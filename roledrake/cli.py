@@ -113,7 +113,8 @@ def _check_writable(folder: Path, what: str) -> None:
 
 def _resumed(args):
     """(scenario, saved RunState or None) for ``run``, checked."""
-    from roledrake.checkpoint import load_checkpoint, resume_mismatch
+    from roledrake.checkpoint import (check_q_table_shape, load_checkpoint,
+                                      resume_mismatch)
     if args.resume and args.checkpoint is None:
         raise UsageError("--resume needs --checkpoint PATH")
     if args.checkpoint is None:
@@ -134,7 +135,8 @@ def _resumed(args):
     mismatch = resume_mismatch(state, scenario)
     if mismatch:
         raise UsageError(f"resume mismatch: {mismatch}")
-    load_checkpoint(args.checkpoint, scenario)  # the Q-table's shape
+    check_q_table_shape(state, scenario,
+                        f"checkpoint {str(args.checkpoint)!r}")
     if state.episodes_done >= scenario.episodes:
         raise UsageError(f"nothing to resume: checkpoint "
                          f"{str(args.checkpoint)!r} has "

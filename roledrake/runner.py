@@ -22,14 +22,16 @@ reached, from a view of the metrics' state (no call into Drake).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Callable, Dict, List, Optional
 
 import numpy as np
 from pydrake.common import RandomGenerator
 from pydrake.geometry import Meshcat
-from pydrake.systems.analysis import Simulator, SimulatorStatus
-from pydrake.systems.framework import EventStatus, PortDataType
+from pydrake.systems.analysis import (InitializeParams, Simulator,
+                                      SimulatorStatus)
+from pydrake.systems.framework import Context, EventStatus, PortDataType
 
 from roledrake.config import ConfigError, Scenario, allocator_kind
 from roledrake.diagram import (LOG_PERIOD, CooperationDiagram,
@@ -161,6 +163,37 @@ class NonFiniteWatch:
         return names
 
 
+@dataclasses.dataclass
+class PausedEpisode:
+    """An episode stopped between two ticks, to go on from later in the
+    same episode (:meth:`EpisodeRunner.pause`, :meth:`EpisodeRunner.resume`).
+
+    Attributes:
+        state: time, state and parameters of the whole diagram (a context).
+        log_sizes: samples in each log at the pause.
+        episode: the episode's index.
+        watched_tick: the tick of the last non-finite watch.
+        start: which start of an episode on the runner it belongs to.
+    """
+
+    state: Context
+    log_sizes: Dict[str, int]
+    episode: int
+    watched_tick: int
+    start: int
+
+
+def _truncate(log, size: int) -> None:
+    """Keeps the first ``size`` samples of a VectorLog."""
+    if log.num_samples() == size:
+        return
+    times = log.sample_times()[:size].copy()
+    data = log.data()[:, :size].copy()
+    log.Clear()
+    for time, sample in zip(times, data.T):
+        log.AddData(time, sample)
+
+
 class EpisodeRunner:
     """Runs installations of a scenario on one diagram.
 
@@ -221,6 +254,7 @@ class EpisodeRunner:
         self._status: Optional[str] = None
         self._recording = False
         self._watched_tick = -1  # the tick of the last non-finite watch
+        self._starts = 0  # episodes started, for resume's check
 
     def _set_learned_state(self, value: np.ndarray) -> None:
         if self._learns:
@@ -234,9 +268,14 @@ class EpisodeRunner:
     def _monitor(self, root_context):
         """After every simulator step: the target test; at every multiple
         of the learning period (at initialization too) the non-finite watch
-        as well. The watch goes by time, not by counting steps: the
-        visualizer's publishes (32 per s) add steps between the ticks."""
-        tick = round(root_context.get_time() / self._time_step)
+        as well. It goes by time, not by counting steps, and does nothing
+        between two ticks: the visualizer's publishes (32 per s) and a
+        caller's ``advance_to`` add steps there, which must not end an
+        episode off the tick grid or watch ahead of the period."""
+        ticks = root_context.get_time() / self._time_step
+        tick = round(ticks)
+        if abs(ticks - tick) > 0.25:
+            return _DID_NOTHING
         if tick % self._period_ticks == 0 and tick != self._watched_tick:
             self._watched_tick = tick
             if not self.watch.is_finite():
@@ -287,6 +326,7 @@ class EpisodeRunner:
                 raise ValueError("record=True needs a runner with meshcat")
             visualizer.start_recording()
         self._episode, self._status, self._recording = episode, None, record
+        self._starts += 1
         self._watched_tick = -1  # the monitor also runs at initialization
         self.simulator.Initialize()
 
@@ -322,6 +362,54 @@ class EpisodeRunner:
         elif self.simulator.get_context().get_time() >= limit:
             self._status = STATUS_TIME_LIMIT
         return self._status is not None
+
+    def pause(self, into: Optional[PausedEpisode] = None) -> PausedEpisode:
+        """The running episode as it is now, to :meth:`resume` from after
+        it went on (in the same episode: no ``start_episode`` between).
+
+        Only between two ticks (after ``advance_to`` a time off the tick
+        grid): at a tick the publishes due there (the logs' samples) have
+        run and would run again on resuming. ``into`` (an earlier pause
+        of this runner) is overwritten instead of copying the context
+        anew, which costs a learning period's simulation.
+        """
+        if self._status is not None or self._episode is None:
+            raise ValueError(f"pause: no episode runs ({self._status})")
+        if self._recording:
+            raise ValueError("pause: not while recording")
+        context = self.simulator.get_context()
+        ticks = context.get_time() / self._time_step
+        if abs(ticks - round(ticks)) < 0.25:
+            raise ValueError(f"pause: t = {context.get_time()} s is on a "
+                             f"tick; pause between two ticks")
+        if into is None:
+            into = PausedEpisode(context.Clone(), {}, 0, 0, 0)
+        else:
+            into.state.SetTimeStateAndParametersFrom(context)
+        into.log_sizes = {name: log.FindLog(context).num_samples()
+                          for name, log in self.system.logs.items()}
+        into.episode, into.watched_tick = self._episode, self._watched_tick
+        into.start = self._starts
+        return into
+
+    def resume(self, paused: PausedEpisode) -> None:
+        """Goes on from ``paused``: the episode then runs as it would have
+        from there, bit for bit (then :meth:`advance_to`)."""
+        if paused.start != self._starts:
+            raise ValueError("resume: an episode has started since the "
+                             "pause; resume only within the paused episode")
+        context = self.simulator.get_mutable_context()
+        context.SetTimeStateAndParametersFrom(paused.state)
+        # The logs are cache entries, which that does not copy; the
+        # episode's logs still begin with the paused samples.
+        for name, log in self.system.logs.items():
+            _truncate(log.FindMutableLog(context), paused.log_sizes[name])
+        self._episode, self._status = paused.episode, None
+        self._watched_tick = paused.watched_tick
+        # Recomputes the next events from the restored time; none is due
+        # at it (between two ticks), so nothing runs twice.
+        self.simulator.Initialize(InitializeParams(
+            suppress_initialization_events=True))
 
     @property
     def status(self) -> Optional[str]:

@@ -42,6 +42,13 @@ def worker_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
     pool.shutdown(wait=True)
 
 
+def pool_size(executor: Executor) -> int:
+    """How many runs ``executor`` runs at once: a process or thread pool's
+    workers (``max_workers``, which the standard pools keep only as a
+    private attribute), else 1."""
+    return max(int(getattr(executor, "_max_workers", 1) or 1), 1)
+
+
 def run_scenario(scenario_yaml: str, keep_series: int = 0,
                  q_table: Optional[np.ndarray] = None,
                  learning_log: bool = False) -> RunResult:

@@ -14,8 +14,10 @@ Search: ``exhaustive`` tries every schedule of the actions (6^3 = 216 for
 the paper's); ``coordinate`` starts from the best fixed role and, phase by
 phase, tries every action with the other two phases held, keeping a
 strictly better schedule, until a pass over the three phases changes
-nothing. A constant schedule is the fixed role (the same bits:
-``tests/test_phase_schedule.py``), so it runs as one.
+nothing. Every schedule runs as one (a constant one gives the fixed
+role's bits: ``tests/test_phase_schedule.py``), and schedules that hold the
+same role in the starting phase share their runs' beginnings
+(:mod:`roledrake.experiments.branching`): the same bits as a run each.
 """
 
 from __future__ import annotations
@@ -29,11 +31,13 @@ from typing import Dict, List, Sequence, Tuple
 import numpy as np
 
 from roledrake.config import (TASK_PHASES, LearningMode, Scenario,
-                              load_scenario)
+                              dump_scenario, load_scenario)
+from roledrake.experiments.branching import run_schedules
 from roledrake.experiments.presets import (TASK_NAMES, OracleSearch,
                                            OracleSize)
 from roledrake.stats import Estimate, mean_ci, paired_difference
-from roledrake.sweep import run_sweep
+from roledrake.sweep import pool_size
+from roledrake.task import TaskGeometry
 
 Schedule = Tuple[float, ...]  # alpha_1 per phase, TASK_PHASES order
 
@@ -106,30 +110,46 @@ class _Scores:
                  executor: Executor):
         self._task, self._size, self._extra = task, size, tuple(extra)
         self._executor = executor
+        geometry = TaskGeometry(load_scenario(task=task,
+                                              overrides=self._extra).task)
+        self._first = geometry.phase(geometry.start)
         self._oes: Dict[Tuple[Schedule, int], float] = {}
         # Mean training OES of every schedule tried, in the order tried.
         self.tried: Dict[Schedule, float] = {}
         self.compute_time = 0.0
 
     def _scenario(self, schedule: Schedule, seed: int) -> Scenario:
+        roles = ",".join(f"{role:g}" for role in schedule)
         return load_scenario(task=self._task, overrides=[
             f"seed={seed}", f"episodes={self._size.episodes}",
             "visualization.record=false", *self._extra,
-            *schedule_overrides(schedule)])
+            f"learning.mode={LearningMode.SCHEDULE}",
+            f"learning.schedule=[{roles}]"])
 
     def per_seed(self, schedules: Sequence[Schedule],
                  seeds: Sequence[int]) -> Dict[Schedule, np.ndarray]:
-        """OES per seed of each schedule (runs the missing ones in one
-        sweep)."""
+        """OES per seed of each schedule (runs the missing ones at once:
+        per seed and starting role, in as many jobs as the executor has
+        workers, each sharing its schedules' beginnings)."""
         missing = list(dict.fromkeys(
             (schedule, seed) for schedule in schedules for seed in seeds
             if (schedule, seed) not in self._oes))
-        results = run_sweep([self._scenario(*key) for key in missing],
-                            executor=self._executor)
-        for key, result in zip(missing, results):
-            self._oes[key] = float(np.mean([episode["oes"] for episode in
-                                            result.episodes]))
-            self.compute_time += result.wall_time
+        groups: Dict[Tuple[int, float], List[Schedule]] = {}
+        for schedule, seed in missing:
+            groups.setdefault((seed, schedule[self._first]), []).append(
+                schedule)
+        jobs = [(seed, chunk) for (seed, _), group in groups.items()
+                for chunk in _chunks(group, math.ceil(
+                    pool_size(self._executor) * len(group) / len(missing)))]
+        futures = [self._executor.submit(
+            run_schedules, dump_scenario(self._scenario(chunk[0], seed)),
+            chunk) for seed, chunk in jobs]
+        for (seed, chunk), future in zip(jobs, futures):
+            runs = future.result()
+            self.compute_time += runs.wall_time
+            for schedule in chunk:
+                self._oes[schedule, seed] = float(np.mean(
+                    [episode["oes"] for episode in runs.episodes[schedule]]))
         return {schedule: np.array([self._oes[schedule, seed]
                                     for seed in seeds])
                 for schedule in schedules}
@@ -142,6 +162,15 @@ class _Scores:
         self.tried.update(means)
         return {schedule: value if math.isfinite(value) else math.inf
                 for schedule, value in means.items()}
+
+
+def _chunks(items: list, parts: int) -> List[list]:
+    """``items`` in ``parts`` (at most one per item) runs of consecutive
+    items, their sizes differing by at most one."""
+    parts = min(max(parts, 1), len(items))
+    size, extra = divmod(len(items), parts)
+    bounds = [part * size + min(part, extra) for part in range(parts + 1)]
+    return [items[start:end] for start, end in zip(bounds, bounds[1:])]
 
 
 def _coordinate_descent(scores: _Scores, start: Schedule,

@@ -8,6 +8,9 @@ insertion, so a panel wobbling at a boundary does not switch back) and
 holds ``learning.schedule``'s role for it. The best such schedule bounds
 what an allocator that switches the role by phase could gain
 (:mod:`roledrake.experiments.oracle`).
+
+The schedule is a numeric parameter of the context, so one paused episode
+can go on under several schedules (:mod:`roledrake.experiments.branching`).
 """
 
 from __future__ import annotations
@@ -37,6 +40,11 @@ class PhaseScheduledRoleAllocator(TabularRoleAllocator):
         alpha: the human's role alpha_1 (1).
         phase: the current phase, an index into TASK_PHASES (1).
 
+    Parameters:
+        schedule: alpha_1 per phase, TASK_PHASES order (3); the default
+            is ``config.schedule``. A change takes effect at the next
+            learning instant.
+
     Args:
         config: ``schedule`` (one role per phase) and ``period`` (s).
         num_states: rows of the (unused) Q-table.
@@ -46,20 +54,38 @@ class PhaseScheduledRoleAllocator(TabularRoleAllocator):
     def __init__(self, config: LearningConfig, num_states: int,
                  geometry: TaskGeometry):
         super().__init__(config, num_states)
-        self._schedule = [float(role) for role in config.schedule]
-        if len(self._schedule) != len(TASK_PHASES):
-            raise ValueError(f"learning.schedule: one role per phase "
-                             f"{TASK_PHASES} (got {config.schedule})")
+        schedule = self._checked(config.schedule)
+        self._schedule = self.DeclareNumericParameter(BasicVector(schedule))
         self._geometry = geometry
         self._dim = geometry.dim
         self._panel_in = self.DeclareVectorInputPort("panel_state",
                                                      2 * self._dim)
         first = geometry.phase(geometry.start)
-        self._initial_role = self._schedule[first]
+        self._initial_role = schedule[first]
         self._declare_episode(np.array([float(first)]))
         self.DeclareVectorOutputPort(
             "phase", 1, self._calc_phase,
             prerequisites_of_calc={self.discrete_state_ticket(self._episode)})
+
+    @staticmethod
+    def _checked(schedule) -> list:
+        schedule = [float(role) for role in schedule]
+        if len(schedule) != len(TASK_PHASES):
+            raise ValueError(f"learning.schedule: one role per phase "
+                             f"{TASK_PHASES} (got {schedule})")
+        return schedule
+
+    def set_schedule(self, context, schedule) -> None:
+        """Holds ``schedule`` (alpha_1 per phase) from the next learning
+        instant on (``context``: this system's)."""
+        context.get_mutable_numeric_parameter(self._schedule).SetFromVector(
+            self._checked(schedule))
+
+    def phase(self, context) -> int:
+        """The phase of the last learning instant, an index into
+        TASK_PHASES (``context``: this system's)."""
+        return int(context.get_discrete_state(self._episode)
+                   .GetAtIndex(_PHASE))
 
     def _calc_phase(self, context, output: BasicVector):
         output.SetAtIndex(0, context.get_discrete_state(
@@ -72,6 +98,8 @@ class PhaseScheduledRoleAllocator(TabularRoleAllocator):
                                          "panel_state")
         episode = context.get_discrete_state(self._episode).get_value().copy()
         phase = max(int(episode[_PHASE]), self._geometry.phase(position))
-        episode[_PHASE], episode[_ROLE] = phase, self._schedule[phase]
+        episode[_PHASE] = phase
+        episode[_ROLE] = context.get_numeric_parameter(
+            self._schedule).GetAtIndex(phase)
         discrete_state.set_value(self._episode, episode)
         return None

@@ -1,0 +1,73 @@
+"""An episode advanced in any steps, or paused and resumed, is the episode
+run in one go, bit for bit; a pause is refused on a tick and a resume
+after another episode started."""
+
+import numpy as np
+import pytest
+
+from roledrake.config import load_scenario
+from roledrake.runner import EpisodeRunner
+
+
+def _scenario(*overrides):
+    # The default 1-DOF learner: Q-learning with its random tie-breaks,
+    # the operator's and the sensor's noise.
+    return load_scenario(task="one_dof", overrides=[
+        "seed=4", "episodes=1", "visualization.record=false", *overrides])
+
+
+def _assert_same(a, b):
+    np.testing.assert_equal(a.summary(), b.summary())   # NaN == NaN here
+    assert a.series.keys() == b.series.keys()
+    for name in a.series:
+        np.testing.assert_array_equal(a.series[name], b.series[name])
+
+
+def test_stepping_between_every_two_ticks_changes_nothing():
+    """A caller's (or the visualizer's) steps off the tick grid must not
+    end the episode there: it ends on the tick it ends on in one go."""
+    scenario = _scenario()
+    whole = EpisodeRunner(scenario).run_episode(0)
+    runner = EpisodeRunner(scenario)
+    runner.start_episode(0)
+    tick = 0
+    while not runner.advance_to((tick + 0.5) * scenario.time_step):
+        tick += 1
+    stepped = runner.finish_episode()
+    assert stepped.reached
+    _assert_same(whole, stepped)
+
+
+def test_a_paused_episode_resumes_bit_for_bit_after_going_on():
+    scenario = _scenario()
+    whole_runner = EpisodeRunner(scenario)
+    whole = whole_runner.run_episode(0)
+    runner = EpisodeRunner(scenario)
+    runner.start_episode(0)
+    runner.advance_to(1.2345)
+    paused = runner.pause()
+    runner.advance_to(3.0)                 # goes on, then back
+    runner.resume(paused)
+    runner.advance_to(2.0005)
+    paused = runner.pause(into=paused)     # reuses the copy
+    runner.advance_to(scenario.task.time_limit)
+    runner.resume(paused)
+    runner.advance_to(scenario.task.time_limit)
+    _assert_same(whole, runner.finish_episode())
+    np.testing.assert_array_equal(runner.q_table, whole_runner.q_table)
+
+
+def test_pause_is_refused_on_a_tick_and_resume_after_a_new_start():
+    runner = EpisodeRunner(_scenario("task.time_limit=0.5"))
+    runner.start_episode(0)
+    runner.advance_to(0.2)
+    with pytest.raises(ValueError, match="on a tick"):
+        runner.pause()
+    runner.advance_to(0.2005)
+    paused = runner.pause()
+    runner.start_episode(0)
+    with pytest.raises(ValueError, match="resume"):
+        runner.resume(paused)
+    runner.advance_to(0.5)
+    with pytest.raises(ValueError, match="no episode runs"):
+        runner.pause()

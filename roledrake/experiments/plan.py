@@ -4,15 +4,15 @@
 run specifications, :func:`run_study` runs them through
 :func:`roledrake.sweep.run_sweep` (the learning and fixed-role runs first,
 then the learned Q-tables evaluated greedily with ``learning.mode:
-frozen``, then the preset's oracles) and :class:`Study` looks their results
-up. Identical scenarios run once.
+frozen``, the preset's oracles searching beside them) and :class:`Study`
+looks their results up. Identical scenarios run once.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import functools
-from concurrent.futures import Executor
+from concurrent.futures import Executor, ThreadPoolExecutor
 from typing import (Callable, Collection, Dict, List, Optional, Sequence,
                     Tuple)
 
@@ -293,6 +293,30 @@ def run_study(preset: Preset, executor: Executor,
     ``progress`` gets each run's estimated cost (s) as it finishes
     (:func:`study_cost` is their total)."""
     plan = Plan(preset)
+    # The oracles search from threads of their own beside the stages, so
+    # that their runs keep the workers busy while a stage waits for its
+    # last run (and a stage's runs while a search step waits for its).
+    oracle_threads = ThreadPoolExecutor(max(len(preset.oracle), 1),
+                                        thread_name_prefix="oracle")
+    try:
+        searches = [oracle_threads.submit(run_oracle, task, size, executor,
+                                          plan.time_limit)
+                    for task, size in preset.oracle.items()]
+        results, traces, replays = _run_stages(plan, executor, progress)
+        study = Study(plan, results, [search.result() for search in searches],
+                      traces, replays)
+    finally:
+        # On an error or a signal the worker pool's own exit stops the
+        # runs these threads wait for; never wait for them here.
+        oracle_threads.shutdown(wait=False, cancel_futures=True)
+    if progress is not None:
+        progress(mechanism_cost(plan))
+    return study
+
+
+def _run_stages(plan: Plan, executor: Executor, progress: Progress):
+    """The learning and fixed-role runs, then the greedy evaluations and
+    the switch replays: (results by scenario, traces, replays)."""
     traced = {dump_scenario(plan.learn(cell).scenario): cell
               for cell in plan.traced()}
     results = _sweep(_unique(plan.stage_one()), executor,
@@ -318,11 +342,6 @@ def run_study(preset: Preset, executor: Executor,
     traces = {cell: learning_trace(plan.learn(cell).scenario,
                                    results[key].learning_log)
               for key, cell in traced.items()}
-    oracles = [run_oracle(task, size, executor, plan.time_limit)
-               for task, size in preset.oracle.items()]
-    study = Study(plan, results, oracles, traces,
-                  {key: future.result() for key, future in replays.items()})
-    if progress is not None:
-        progress(mechanism_cost(plan))
-    return study
+    return results, traces, {key: future.result()
+                             for key, future in replays.items()}
 

@@ -37,15 +37,18 @@ def record_desired_motion(scenario: Scenario) -> PiecewisePolynomial:
     port = system.admittance.GetOutputPort("desired_motion")
     times, samples = [], []
 
-    def monitor(context):  # called after Initialize and after every tick
+    def monitor(context):  # after Initialize and after every tick
         times.append(context.get_time())
         samples.append(port.Eval(admittance_context).copy())
         if system.metrics.reached(metrics_context):
             return EventStatus.ReachedTermination(system.diagram, "reached")
         return EventStatus.DidNothing()
 
+    runner.start_episode(0)
+    monitor(root)
     runner.simulator.set_monitor(monitor)
-    runner.run_episode(0)
+    runner.simulator.AdvanceTo(scenario.task.time_limit)
+    runner.simulator.clear_monitor()
     h = scenario.time_step
     # The monitor at t_k sees the command the station reads at t_k (the
     # admittance state of the update at t_(k-1)); each sample holds from

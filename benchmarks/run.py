@@ -9,8 +9,9 @@ is this output):
   every tick) that the admittance controller produced in the full run, so
   that the differential IK solves the same problems; (b) the full
   role-allocation diagram, episode 0 of the default scenario run by
-  ``EpisodeRunner`` (the runner's per-tick monitor included); (c) the same
-  with Meshcat drawing and recording the episode; and (b)/(a) — for the
+  ``EpisodeRunner`` (the runner's checks once per learning period
+  included); (c) the same with Meshcat drawing and recording the episode
+  (checked after every tick); and (b)/(a) — for the
   arm and for the 1-DOF model; and (b) built with the plain numpy
   reference systems of :mod:`roledrake.testing` (what the optimised 1 kHz
   path is checked against), to show what the optimisation gained.
@@ -24,7 +25,7 @@ is this output):
   carry-overs plus the ticks, in minutes rather than an hour;
 * single systems outside a diagram (``benchmarks/micro.py``);
 * a per-system breakdown of (b): every Python callback of every roledrake
-  system (and the runner's monitor) is wrapped in a timer that keeps its
+  system (and the runner's checks) is wrapped in a timer that keeps its
   exclusive time (time spent evaluating another timed callback upstream
   counts for that one); what remains of the tick is Drake's C++: the plant,
   SceneGraph, the differential IK, the C++ primitives and the framework's
@@ -214,13 +215,12 @@ def timed_bare(scenario: Scenario, motion: PiecewisePolynomial
 
 
 def timed_full(scenario: Scenario) -> Dict[str, float]:
-    """The parts of one timed (b) run, the runner's monitor included."""
+    """The parts of one timed (b) run, the runner's checks included."""
     timers = CallbackTimers()
     with timers.patched():
         runner = EpisodeRunner(scenario)
-    monitor = timers.wrap(lambda runner, context: runner._monitor(context),
-                          lambda _: "runner monitor")
-    runner.simulator.set_monitor(functools.partial(monitor, runner))
+    runner._checks = functools.partial(timers.wrap(
+        EpisodeRunner._checks, lambda _: "runner checks"), runner)
     timers.seconds.clear()
     started = time.perf_counter()
     ticks = runner.run_episode(0).ticks
@@ -313,12 +313,18 @@ def _with_extra(kind: Optional[str], scenario: Scenario) -> EpisodeRunner:
         return EpisodeRunner(scenario)
 
 
-def cpu_tick_us(runner: EpisodeRunner, duration: float) -> float:
+def cpu_tick_us(runner: EpisodeRunner, duration: float,
+                checked: bool = True) -> float:
     """CPU microseconds per tick of episode 0 advanced to ``duration``
-    (CPU time is less disturbed by other jobs than wall time)."""
+    (CPU time is less disturbed by other jobs than wall time); with
+    ``checked`` False the simulator advances in one call, without the
+    runner's checks."""
     runner.start_episode(0)
     started = time.process_time()
-    runner.advance_to(duration)
+    if checked:
+        runner.advance_to(duration)
+    else:
+        runner.simulator.AdvanceTo(duration)
     ticks = round(duration / runner.scenario.time_step)
     return (time.process_time() - started) / ticks * 1e6
 
@@ -375,7 +381,8 @@ def overhead(scenario: Scenario, ticks: int, repeat: int) -> List[tuple]:
     Marginal costs: (b) with COPIES more systems of a kind, against (b)
     itself, over the first ``ticks`` ticks of episode 0 (the same
     trajectory: the extra systems feed nothing back), best of ``repeat``
-    runs taken in turn; the runner's monitor by (b) with and without it.
+    runs taken in turn; the runner's checks by (b) against (b) advanced
+    in one ``AdvanceTo`` without them.
     The Python systems' count is an upper bound of their cost as events
     and outputs (each has one update or output per tick at most). A part
     within the run-to-run noise can come out negative.
@@ -383,19 +390,19 @@ def overhead(scenario: Scenario, ticks: int, repeat: int) -> List[tuple]:
     duration = ticks * scenario.time_step
     runners = {kind: _with_extra(kind, scenario)
                for kind in (None, *OVERHEAD_ROWS)}
-    quiet = EpisodeRunner(scenario)
-    quiet.simulator.clear_monitor()
+    unchecked = EpisodeRunner(scenario)
     times = defaultdict(list)
     for _ in range(repeat):
         for kind, runner in runners.items():
             times[kind].append(cpu_tick_us(runner, duration))
-        times["no monitor"].append(cpu_tick_us(quiet, duration))
+        times["no checks"].append(cpu_tick_us(unchecked, duration,
+                                              checked=False))
     best = {kind: min(values) for kind, values in times.items()}
     counts = _instances(runners[None])
     rows = [("(b), CPU", None, None, best[None]),
-            ("the runner's monitor (per tick: target test; per learning "
-             "period: the non-finite watch)", None, 1,
-             best[None] - best["no monitor"])]
+            ("the runner's checks (per learning period: the non-finite "
+             "watch, the admittance's stop, the target)", None, 1,
+             best[None] - best["no checks"])]
     for kind, label in OVERHEAD_ROWS.items():
         each = (best[kind] - best[None]) / COPIES
         rows.append((label, each, counts[kind], each * counts[kind]))

@@ -14,7 +14,7 @@ Categories (first match from the innermost frame outwards):
 * cache invalidation: Drake's ``DependencyTracker`` (marking cached values
   out of date when time or state changes);
 * Python: the interpreter and numpy, i.e. the body of roledrake's Python
-  callbacks and the monitor;
+  callbacks and the runner's checks;
 * pybind: pydrake's binding modules (argument and result conversion,
   the GIL) between C++ and Python;
 * the plant step, the differential IK (its QP), SymbolicVectorSystem
@@ -69,7 +69,7 @@ PYTHON_DSOS = ("libpython", "_multiarray_umath", "_umath")
 INVALIDATION = "cache invalidation (DependencyTracker)"
 FRAMEWORK = "framework (event dispatch, port evaluation, cache look-ups)"
 PYBIND = "pybind (C++ <-> Python conversion)"
-PYTHON = "Python callbacks and monitor (their Drake calls included)"
+PYTHON = "Python callbacks and runner checks (their Drake calls included)"
 UNWOUND = "not attributed (a stack that stops in the C runtime)"
 ORDER = ["plant step", "differential IK (QP)", "SymbolicVectorSystem",
          "InverseDynamics", "loggers", "RandomSources",
@@ -116,7 +116,7 @@ def parse_perf_script(text: str, window) -> Counter:
     by the frames below it. The interpreter has no frame pointers, so a
     stack that starts in Python (or in Drake called from Python) ends
     there: such a sample, taken while the timed AdvanceTo ran, is a
-    Python callback's (the monitor's included). A stack that stops in
+    Python callback's (the runner checks' included). A stack that stops in
     the C runtime (malloc, memcpy: no frame pointers either) before any
     Python or Drake frame is left unattributed.
     """

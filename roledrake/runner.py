@@ -9,15 +9,23 @@ in drake 1.51 and cost time).
 
 An episode also ends early, with a ``status`` that says why, when a signal
 stops being finite or the admittance loop diverges (``docs/reliability.md``):
-the Simulator monitor checks the diagram's discrete state once per learning
-period (every signal of the loop is state or computed from it within the
-tick, so a bad value is found within one period), the admittance and the
-allocator refuse bad inputs themselves (the admittance also a role alpha_1
-outside [0.1, 1], read by the runner once per learning period), Drake's own
+the runner checks the diagram's discrete state once per learning period
+(every signal of the loop is state or computed from it within the tick, so
+a bad value is found within one period), the admittance and the allocator
+refuse bad inputs themselves (the admittance also a role alpha_1 outside
+[0.1, 1], read by the runner once per learning period), Drake's own
 refusals (a NaN in the plant's actuation, a non-finite desired pose) become
 a status naming the station, and the learned state carried over is always
-the last finite one. Per tick the monitor only reads whether the target is
-reached, from a view of the metrics' state (no call into Drake).
+the last finite one.
+
+The runner advances a learning period at a time and checks in between, so
+no Python runs per tick: an episode that reaches the target in a period
+runs on to its end, where the runner cuts it back to the tick after the
+one that reached it (the metrics' totals hold from there on, no allocator
+or planner acts in between; the logs are cut back), the episode it would
+have been stopped at, bit for bit. A recording episode is checked after
+every tick instead (a Simulator monitor), so that nothing past its end is
+drawn.
 """
 
 from __future__ import annotations
@@ -39,7 +47,7 @@ from roledrake.diagram import (LOG_PERIOD, CooperationDiagram,
 from roledrake.oscillation import oscillation_index
 from roledrake.results import EpisodeResult
 from roledrake.systems.contract import LearningAllocator, role_problem
-from roledrake.systems.metrics import REACHED, TOTAL_NAMES
+from roledrake.systems.metrics import REACHED, TICKS, TOTAL_NAMES
 
 
 def episode_seed(seed: int, episode: int) -> int:
@@ -249,7 +257,6 @@ class EpisodeRunner:
         self._admittance_stop = (
             (lambda: reason(admittance_context)) if reason is not None
             else (lambda: None))
-        self.simulator.set_monitor(self._monitor)
         self._episode: Optional[int] = None
         self._status: Optional[str] = None
         self._recording = False
@@ -265,32 +272,62 @@ class EpisodeRunner:
                              f"learns nothing; got a learned state of shape "
                              f"{np.shape(value)}")
 
-    def _monitor(self, root_context):
-        """After every simulator step: the target test; at every multiple
-        of the learning period (at initialization too) the non-finite watch
-        as well. It goes by time, not by counting steps, and does nothing
-        between two ticks: the visualizer's publishes (32 per s) and a
-        caller's ``advance_to`` add steps there, which must not end an
-        episode off the tick grid or watch ahead of the period."""
-        ticks = root_context.get_time() / self._time_step
+    def _checks(self, time: float) -> Optional[str]:
+        """What ends the episode at simulated ``time`` (s), else None: on
+        the tick grid only; at every multiple of the learning period (at
+        initialization too) the non-finite watch and the admittance's stop,
+        then the target test. It goes by time, not by counting steps, and
+        finds nothing between two ticks: the visualizer's publishes (32
+        per s) and a caller's ``advance_to`` add steps there, which must
+        not end an episode off the tick grid or watch ahead of the
+        period."""
+        ticks = time / self._time_step
         tick = round(ticks)
         if abs(ticks - tick) > 0.25:
-            return _DID_NOTHING
+            return None
         if tick % self._period_ticks == 0 and tick != self._watched_tick:
             self._watched_tick = tick
             if not self.watch.is_finite():
-                return EventStatus.ReachedTermination(
-                    self.system.diagram,
-                    f"{self.watch.describe()} at t = "
-                    f"{root_context.get_time():.3f} s")
+                return f"{self.watch.describe()} at t = {time:.3f} s"
             stopped = self._admittance_stop()
             if stopped is not None:
-                return EventStatus.ReachedTermination(self.system.diagram,
-                                                      stopped)
+                return stopped
         if self._totals[REACHED] > 0.5:
-            return EventStatus.ReachedTermination(self.system.diagram,
-                                                  _TARGET_REACHED)
-        return _DID_NOTHING
+            return _TARGET_REACHED
+        return None
+
+    def _monitor(self, root_context):
+        """After every simulator step (while recording): :meth:`_checks`."""
+        found = self._checks(root_context.get_time())
+        return (_DID_NOTHING if found is None else
+                EventStatus.ReachedTermination(self.system.diagram, found))
+
+    def _reached_before(self, time: float) -> bool:
+        """True if the target was reached so long before ``time`` (s) that
+        the episode ended at an earlier tick (the one after the tick that
+        reached it; the metrics' totals hold from there)."""
+        return (self._totals[REACHED] > 0.5 and self._totals[TICKS]
+                * self._time_step < time - 0.25 * self._time_step)
+
+    def _advance_by_periods(self, end: float) -> Optional[str]:
+        """Advances to ``end`` (s) one learning period at a time, with
+        :meth:`_checks` after each; what ended the episode, else None."""
+        context = self.simulator.get_context()
+        step = self._time_step
+        while True:
+            now = context.get_time()
+            if self._reached_before(now):
+                return _TARGET_REACHED
+            found = self._checks(now)
+            if found is not None or now >= end:
+                return found
+            # The next learning instant, as the tick times are: k h.
+            tick = math.floor(now / step + 0.25)
+            instant = (tick // self._period_ticks + 1) * self._period_ticks
+            status = self.simulator.AdvanceTo(min(instant * step, end))
+            if status.reason() == (
+                    SimulatorStatus.ReturnReason.kReachedTerminationCondition):
+                return status.message()
 
     def _reset(self, episode: int, seed: Optional[int]) -> None:
         context = self.simulator.get_mutable_context()
@@ -327,19 +364,44 @@ class EpisodeRunner:
             visualizer.start_recording()
         self._episode, self._status, self._recording = episode, None, record
         self._starts += 1
-        self._watched_tick = -1  # the monitor also runs at initialization
+        self._watched_tick = -1  # the checks also run at initialization
+        if record:
+            self.simulator.set_monitor(self._monitor)
+        else:
+            self.simulator.clear_monitor()
         self.simulator.Initialize()
 
     def advance_to(self, time: float) -> bool:
         """Simulates the episode up to ``time`` (s, at most the time
-        limit); True once the episode has ended (see ``status``)."""
+        limit); True once the episode has ended (see ``status``).
+
+        Unless it records, it advances a learning period at a time and
+        runs the checks in between (no Python runs per tick): an episode
+        that reaches the target then runs on to the end of that period,
+        and :meth:`finish_episode` cuts it back to the tick it ended on
+        (the metrics' totals hold from there; no allocator or planner
+        acts before the period ends). A recording episode is checked
+        after every tick, so that nothing past its end is drawn.
+        """
         if self._status is not None:
             return True
         limit = self.scenario.task.time_limit
+        end = min(time, limit)
         try:
-            status = self.simulator.AdvanceTo(min(time, limit))
+            if self._recording:
+                status = self.simulator.AdvanceTo(end)
+                found = (status.message() if status.reason() == (
+                    SimulatorStatus.ReturnReason.kReachedTerminationCondition)
+                    else None)
+            else:
+                found = self._advance_by_periods(end)
         except (Exception, SystemExit) as error:  # drake's checks exit
-            # A system raised on a bad value before the monitor saw it (the
+            if self._totals[REACHED] > 0.5:
+                # Past the end (the same step reaching the target cannot
+                # also raise: a raising update applies nothing).
+                self._status = STATUS_REACHED
+                return True
+            # A system raised on a bad value before the watch saw it (the
             # fuzzy encoder cannot index a NaN, the plant refuses a NaN
             # actuation or a non-finite state): name it (the station first
             # if it refused), or re-raise.
@@ -354,11 +416,9 @@ class EpisodeRunner:
                             f"{self.simulator.get_context().get_time():.3f}"
                             f" s")
             return True
-        if status.reason() == (
-                SimulatorStatus.ReturnReason.kReachedTerminationCondition):
-            message = status.message()
-            self._status = (STATUS_REACHED if message == _TARGET_REACHED
-                            else message)
+        if found is not None:
+            self._status = (STATUS_REACHED if found == _TARGET_REACHED
+                            else found)
         elif self.simulator.get_context().get_time() >= limit:
             self._status = STATUS_TIME_LIMIT
         return self._status is not None
@@ -434,13 +494,21 @@ class EpisodeRunner:
                 status = "non-finite: role_allocator learned state"
         totals = dict(zip(TOTAL_NAMES, self.system.metrics.GetOutputPort(
             "totals").Eval(self._metrics_context)))
-        series = self._series(context)
         reached = bool(totals["reached"] > 0.5)
+        # The tick the episode ended on (the one after the tick that
+        # reached the target); the logs lose what came after it.
+        completion = totals["ticks"] * self._time_step
+        if reached and context.get_time() > completion:
+            for log in self.system.logs.values():
+                _truncate(log.FindMutableLog(context), int(np.searchsorted(
+                    log.FindLog(context).sample_times(),
+                    completion + 0.25 * self._time_step)))
+        series = self._series(context)
         samples = series["time"].size
         return EpisodeResult(
             episode=self._episode, thf=float(totals["thf"]),
             tjerk=float(totals["tjerk"]), oes=float(totals["oes"]),
-            completion_time=(float(context.get_time()) if reached
+            completion_time=(float(completion) if reached
                              else float("nan")),
             reached=reached, violations=int(totals["violations"]),
             mean_alpha=(float(np.mean(series["alpha"])) if samples

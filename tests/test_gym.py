@@ -100,11 +100,11 @@ def test_two_workers_under_async_vector_env_step_as_one_env():
 
 
 def test_the_watch_stays_on_the_learning_period_when_stepped():
-    """Each step is one Simulator.AdvanceTo call, which runs the monitor
-    once more at its start; the non-finite watch (and the admittance's
-    divergence stop it reads) still runs once per learning period, at its
-    multiples, as in a run of whole episodes (before, a step counter
-    drifted by one tick per call)."""
+    """Each step is one ``advance_to`` call, which checks once more at its
+    start; the non-finite watch (and the admittance's divergence stop it
+    reads) still runs once per learning period, at its multiples (t = 0
+    at the first step), as in a run of whole episodes (before, a step
+    counter drifted by one tick per call)."""
     env = RoleAllocationEnv("one_dof")
     env.reset(seed=0)
     runner = env.runner
@@ -112,5 +112,5 @@ def test_the_watch_stays_on_the_learning_period_when_stepped():
     for _ in range(20):
         env.step(1)
     period = env.scenario.learning.period
-    assert watched == pytest.approx([k * period for k in range(1, 21)],
+    assert watched == pytest.approx([k * period for k in range(21)],
                                     abs=1e-12)

@@ -71,3 +71,22 @@ def test_pause_is_refused_on_a_tick_and_resume_after_a_new_start():
     runner.advance_to(0.5)
     with pytest.raises(ValueError, match="no episode runs"):
         runner.pause()
+
+
+def test_an_episode_run_on_past_its_end_is_cut_back_to_it():
+    """Unrecorded, the runner checks once per learning period, so this
+    episode (reached at a tick inside a period) runs on to the period's
+    end; recorded, a monitor stops it on its last tick. Both give the same
+    episode, bit for bit."""
+    from roledrake.visualization import start_meshcat
+
+    scenario = _scenario()
+    runner = EpisodeRunner(scenario)
+    unrecorded = runner.run_episode(0)
+    ran_to = runner.simulator.get_context().get_time()
+    assert unrecorded.reached and ran_to > unrecorded.completion_time
+    recording = EpisodeRunner(scenario, start_meshcat())
+    recorded = recording.run_episode(0, record=True)
+    assert recording.simulator.get_context().get_time() == (
+        recorded.completion_time)
+    _assert_same(unrecorded, recorded)

@@ -61,7 +61,9 @@ class CooperationMetrics(Diagram):
     Output ports:
         oes: OES so far (1), the allocator's running cost.
         totals: [THF (N), TJerk (m/s^3), OES, violations, reached (0/1),
-            ticks, THF integral (N s), TJerk integral (m/s^2)] so far.
+            ticks, THF integral (N s), TJerk integral (m/s^2)] so far;
+            from the tick the target is reached on they hold (ticks then
+            counts the episode's ticks).
 
     Inside: a Multiplexer of the inputs, a discrete SymbolicVectorSystem
     ``totals`` (state [THF, TJerk, violations, outside (0/1), reached
@@ -96,6 +98,12 @@ class CooperationMetrics(Diagram):
         update[REACHED] = if_then_else(geometry.reached_formula(p), 1.0,
                                        x[REACHED])
         update[TICKS] = x[TICKS] + 1.0
+        # Once the target is reached the totals hold: an episode that runs
+        # on past its last tick (to the end of a learning period, see
+        # EpisodeRunner.advance_to) scores as if it had stopped there.
+        done = x[REACHED] > 0.5
+        update = [if_then_else(done, x[index], value)
+                  for index, value in enumerate(update)]
         scored = [x[TOTAL_STATE[name]] for name in scored_columns(config)]
         output = [x[THF], x[TJERK], oes(*scored, config), x[VIOLATIONS],
                   x[REACHED], x[TICKS], x[THF_INTEGRAL], x[TJERK_INTEGRAL]]

@@ -248,6 +248,8 @@ class ReferenceMetrics(LeafSystem):
 
     def _update(self, context, discrete_state):
         totals = context.get_discrete_state(self._totals).get_value().copy()
+        if totals[REACHED] > 0.5:
+            return  # the totals hold once the target is reached
         geometry = self._geometry
         p = self._panel.Eval(context)[:self._n]
         force = np.linalg.norm(self._f_h.Eval(context))

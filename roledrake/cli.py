@@ -153,8 +153,8 @@ def build_parser() -> argparse.ArgumentParser:
         "reproduce", help="rerun the paper's six claims (Figs. 8-13)",
         description="Runs a preset of seeds x operator variants and writes "
                     "the figures, their CSVs and the claims table "
-                    "(docs/reproduction.md). default: about 16 min on 2 "
-                    "idle cores (over its 15 min budget; see \"Time\" "
+                    "(docs/reproduction.md). default: about 15 min on 2 "
+                    "idle cores (at its 15 min budget; see \"Time\" "
                     "there); sensitivity: longer; full: hours; tiny: "
                     "under a minute, for tests.")
     reproduce.add_argument("--preset", default="default",

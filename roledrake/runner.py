@@ -302,22 +302,25 @@ class EpisodeRunner:
         return (_DID_NOTHING if found is None else
                 EventStatus.ReachedTermination(self.system.diagram, found))
 
-    def _reached_before(self, time: float) -> bool:
-        """True if the target was reached so long before ``time`` (s) that
-        the episode ended at an earlier tick (the one after the tick that
-        reached it; the metrics' totals hold from there)."""
-        return (self._totals[REACHED] > 0.5 and self._totals[TICKS]
-                * self._time_step < time - 0.25 * self._time_step)
+    def _end_time(self) -> Optional[float]:
+        """When the episode ended by reaching the target (s): the tick
+        after the tick that reached it, where the metrics' totals hold
+        from; None while not reached."""
+        if self._totals[REACHED] > 0.5:
+            return self._totals[TICKS] * self._time_step
+        return None
 
     def _advance_by_periods(self, end: float) -> Optional[str]:
         """Advances to ``end`` (s) one learning period at a time, with
         :meth:`_checks` after each; what ended the episode, else None."""
         context = self.simulator.get_context()
         step = self._time_step
+        quarter = 0.25 * step
         while True:
             now = context.get_time()
-            if self._reached_before(now):
-                return _TARGET_REACHED
+            ended = self._end_time()
+            if ended is not None and ended < now - quarter:
+                return _TARGET_REACHED  # ran on past the end
             found = self._checks(now)
             if found is not None or now >= end:
                 return found
@@ -327,7 +330,12 @@ class EpisodeRunner:
             status = self.simulator.AdvanceTo(min(instant * step, end))
             if status.reason() == (
                     SimulatorStatus.ReturnReason.kReachedTerminationCondition):
-                return status.message()
+                # A system's own stop (an event at a tick), unless the
+                # episode had ended by that tick: the checks at a tick
+                # come before its events.
+                ended = self._end_time()
+                return (_TARGET_REACHED if ended is not None and ended
+                        < context.get_time() + quarter else status.message())
 
     def _reset(self, episode: int, seed: Optional[int]) -> None:
         context = self.simulator.get_mutable_context()

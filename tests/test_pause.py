@@ -1,9 +1,11 @@
-"""An episode advanced in any steps, or paused and resumed, is the episode
-run in one go, bit for bit; a pause is refused on a tick and a resume
-after another episode started."""
+"""An episode advanced in any steps, or paused and resumed, or run on past
+its end to the end of a learning period, is the episode run in one go and
+stopped on its last tick, bit for bit; a pause is refused on a tick and a
+resume after another episode started."""
 
 import numpy as np
 import pytest
+from pydrake.systems.analysis import SimulatorStatus
 
 from roledrake.config import load_scenario
 from roledrake.runner import EpisodeRunner
@@ -90,3 +92,41 @@ def test_an_episode_run_on_past_its_end_is_cut_back_to_it():
     assert recording.simulator.get_context().get_time() == (
         recorded.completion_time)
     _assert_same(unrecorded, recorded)
+
+
+class _StoppedBySystem:
+    """The simulator, as if a system's own event stopped it at the end of
+    every step that reaches ``after`` (s) or later."""
+
+    class Stop:
+        def reason(self):
+            return SimulatorStatus.ReturnReason.kReachedTerminationCondition
+
+        def message(self):
+            return "stopped by a system"
+
+    def __init__(self, simulator, after):
+        self._simulator, self._after = simulator, after
+        self.get_context = simulator.get_context
+
+    def AdvanceTo(self, time):
+        status = self._simulator.AdvanceTo(time)
+        return self.Stop() if time >= self._after else status
+
+
+@pytest.mark.parametrize("before_end, status", [
+    (0.0, "reached"),                # it stops the period run on past the end
+    (0.5, "stopped by a system"),    # it stops the episode itself
+])
+def test_a_systems_own_stop_after_the_end_leaves_the_episode_reached(
+        monkeypatch, before_end, status):
+    scenario = _scenario()
+    whole = EpisodeRunner(scenario).run_episode(0)
+    runner = EpisodeRunner(scenario)
+    runner.start_episode(0)
+    monkeypatch.setattr(runner, "simulator", _StoppedBySystem(
+        runner.simulator, whole.completion_time - before_end))
+    runner.advance_to(scenario.task.time_limit)
+    assert runner.status == status
+    if status == "reached":
+        _assert_same(whole, runner.finish_episode())

@@ -18,15 +18,14 @@ import itertools
 import time
 
 from roledrake.config import PAPER_ACTIONS, dump_scenario, load_scenario
-from roledrake.experiments.branching import run_schedules
+from roledrake.experiments.branching import run_schedules, schedule_mode
 from roledrake.sweep import run_sweep, worker_pool
 
 
 def _scenario(task: str, seed: int, schedule):
-    roles = ",".join(f"{role:g}" for role in schedule)
     return load_scenario(task=task, overrides=[
         f"seed={seed}", "episodes=1", "visualization.record=false",
-        "learning.mode=schedule", f"learning.schedule=[{roles}]"])
+        *schedule_mode(schedule)])
 
 
 def main(argv=None) -> None:

@@ -5,16 +5,14 @@ import numpy as np
 import pytest
 
 from roledrake.config import dump_scenario, load_scenario
-from roledrake.experiments.branching import run_schedules
+from roledrake.experiments.branching import run_schedules, schedule_mode
 from roledrake.sweep import run_scenario
 
 
 def _scenario(task, schedule, *overrides):
-    roles = ",".join(f"{role:g}" for role in schedule)
     return load_scenario(task=task, overrides=[
         "seed=3", "episodes=1", "visualization.record=false",
-        "learning.mode=schedule", f"learning.schedule=[{roles}]",
-        *overrides])
+        *schedule_mode(schedule), *overrides])
 
 
 @pytest.mark.parametrize("task, schedules, overrides", [

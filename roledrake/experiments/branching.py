@@ -43,6 +43,14 @@ class ScheduleRuns:
     simulated: float
 
 
+def schedule_mode(schedule: Schedule) -> Tuple[str, str]:
+    """The overrides that run ``schedule`` (alpha_1 per phase) as a phase
+    schedule."""
+    roles = ",".join(f"{role:g}" for role in schedule)
+    return (f"learning.mode={LearningMode.SCHEDULE}",
+            f"learning.schedule=[{roles}]")
+
+
 def run_schedules(scenario_yaml: str,
                   schedules: Sequence[Schedule]) -> ScheduleRuns:
     """Runs the scenario's episodes under every schedule in this process.

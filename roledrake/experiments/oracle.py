@@ -32,7 +32,7 @@ import numpy as np
 
 from roledrake.config import (TASK_PHASES, LearningMode, Scenario,
                               dump_scenario, load_scenario)
-from roledrake.experiments.branching import run_schedules
+from roledrake.experiments.branching import run_schedules, schedule_mode
 from roledrake.experiments.presets import (TASK_NAMES, OracleSearch,
                                            OracleSize)
 from roledrake.stats import Estimate, mean_ci, paired_difference
@@ -93,9 +93,7 @@ def schedule_overrides(schedule: Schedule) -> Tuple[str, ...]:
     if len(set(schedule)) == 1:
         return (f"learning.mode={LearningMode.FIXED}",
                 f"learning.fixed_role={schedule[0]:g}")
-    roles = ",".join(f"{role:g}" for role in schedule)
-    return (f"learning.mode={LearningMode.SCHEDULE}",
-            f"learning.schedule=[{roles}]")
+    return schedule_mode(schedule)
 
 
 def schedule_text(schedule: Schedule) -> str:
@@ -119,12 +117,10 @@ class _Scores:
         self.compute_time = 0.0
 
     def _scenario(self, schedule: Schedule, seed: int) -> Scenario:
-        roles = ",".join(f"{role:g}" for role in schedule)
         return load_scenario(task=self._task, overrides=[
             f"seed={seed}", f"episodes={self._size.episodes}",
             "visualization.record=false", *self._extra,
-            f"learning.mode={LearningMode.SCHEDULE}",
-            f"learning.schedule=[{roles}]"])
+            *schedule_mode(schedule)])
 
     def per_seed(self, schedules: Sequence[Schedule],
                  seeds: Sequence[int]) -> Dict[Schedule, np.ndarray]:

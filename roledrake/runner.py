@@ -39,7 +39,7 @@ from pydrake.common import RandomGenerator
 from pydrake.geometry import Meshcat
 from pydrake.systems.analysis import (InitializeParams, Simulator,
                                       SimulatorStatus)
-from pydrake.systems.framework import Context, EventStatus, PortDataType
+from pydrake.systems.framework import Context, EventStatus
 
 from roledrake.config import ConfigError, Scenario, allocator_kind
 from roledrake.diagram import (LOG_PERIOD, CooperationDiagram,
@@ -48,6 +48,7 @@ from roledrake.oscillation import oscillation_index
 from roledrake.results import EpisodeResult
 from roledrake.systems.contract import LearningAllocator, role_problem
 from roledrake.systems.metrics import REACHED, TICKS, TOTAL_NAMES
+from roledrake.watch import NonFiniteWatch
 
 
 def episode_seed(seed: int, episode: int) -> int:
@@ -70,105 +71,12 @@ def _station_non_finite(error: BaseException) -> Optional[str]:
     return f"non-finite: station ({first[:120]})"
 
 
-class NonFiniteWatch:
-    """Finds a non-finite value reaching a roledrake system, cheaply.
-
-    :meth:`is_finite` (the runner calls it once per learning period) copies
-    every discrete state group (through views taken once) into one buffer
-    and dots it with zeros, which gives NaN exactly when a value is NaN or
-    infinite: every input that a system stores or integrates lands there
-    within the tick. It also reads the inputs that no state holds: the
-    panel state as the metrics see it and, when the diagram has them, the
-    features' signals as the encoder reads them (which cover the features'
-    panel state and acceleration). Only when a check fails does
-    :meth:`describe` look for the culprit.
-
-    Args:
-        system: the built diagram and its parts.
-        root_context: the context the simulator advances.
-        skip: (system, state group index) pairs not to watch per tick.
-    """
-
-    def __init__(self, system: CooperationDiagram, root_context,
-                 skip=()):
-        self._diagram = system.diagram
-        self._root = root_context
-        self.watched = [part for part in (
-            system.human, system.admittance, system.features, system.encoder,
-            system.allocator, system.metrics) if part is not None]
-        views = []
-        for subsystem in self._diagram.GetSystems():
-            context = subsystem.GetMyContextFromRoot(root_context)
-            for group in range(context.num_discrete_state_groups()):
-                if (subsystem, group) not in skip:
-                    views.append(context.get_discrete_state(group)
-                                 .get_value())
-        self._views = views
-        self._buffer = np.empty(sum(view.size for view in views))
-        self._zeros = np.zeros(self._buffer.size)
-        self._panel = system.metrics.GetInputPort("panel_state")
-        self._metrics_context = system.metrics.GetMyContextFromRoot(
-            root_context)
-        # The features' signals as their reader sees them.
-        self._signals = None
-        reader = system.encoder or system.features
-        if reader is not None:
-            self._signals = (reader.GetInputPort("signals") if reader is
-                             system.encoder else
-                             reader.GetOutputPort("signals"))
-            self._signals_context = reader.GetMyContextFromRoot(root_context)
-
-    def is_finite(self) -> bool:
-        """True if nothing watched is NaN or infinite."""
-        np.concatenate(self._views, out=self._buffer)
-        if math.isnan(self._buffer @ self._zeros):
-            return False
-        return bool(np.isfinite(self._panel.Eval(self._metrics_context)).all()
-                    and (self._signals is None or np.isfinite(
-                        self._signals.Eval(self._signals_context)).all()))
-
-    def describe(self) -> Optional[str]:
-        """"non-finite: ..." naming the culprits, or None if none is found.
-
-        A roledrake system whose state is not finite is named with its
-        non-finite input ports ("admittance.f_h"), or "<system> state" when
-        its inputs are finite; any other system by its state. Without a bad
-        state of a roledrake system, the roledrake systems' non-finite
-        input ports are named (after a station's bad state, if any: an
-        infinite hand force makes the plant's state non-finite within the
-        tick, before the watch).
-        """
-        names, watched_state_bad = [], False
-        for subsystem in self._diagram.GetSystems():
-            context = subsystem.GetMyContextFromRoot(self._root)
-            finite = all(np.isfinite(context.get_discrete_state(group)
-                                     .get_value()).all() for group in
-                         range(context.num_discrete_state_groups()))
-            if not finite:
-                watched = subsystem in self.watched
-                watched_state_bad = watched_state_bad or watched
-                ports = self._bad_inputs(subsystem) if watched else []
-                names += ports or [f"{subsystem.get_name()} state"]
-        if not watched_state_bad:
-            for subsystem in self.watched:
-                names += self._bad_inputs(subsystem)
-        unique = list(dict.fromkeys(names))
-        return "non-finite: " + ", ".join(unique) if unique else None
-
-    def _bad_inputs(self, subsystem) -> List[str]:
-        context = subsystem.GetMyContextFromRoot(self._root)
-        names = []
-        for index in range(subsystem.num_input_ports()):
-            port = subsystem.get_input_port(index)
-            if port.get_data_type() != PortDataType.kVectorValued:
-                continue
-            try:
-                value = port.Eval(context)
-            except Exception:  # unconnected, or its source raises on NaN
-                continue
-            if not np.isfinite(value).all():
-                names.append(f"{subsystem.get_name()}.{port.get_name()}")
-        return names
+def _stop_message(status) -> Optional[str]:
+    """Why the simulator stopped, if a monitor or an event stopped it."""
+    if status.reason() == (
+            SimulatorStatus.ReturnReason.kReachedTerminationCondition):
+        return status.message()
+    return None
 
 
 @dataclasses.dataclass
@@ -281,9 +189,8 @@ class EpisodeRunner:
         per s) and a caller's ``advance_to`` add steps there, which must
         not end an episode off the tick grid or watch ahead of the
         period."""
-        ticks = time / self._time_step
-        tick = round(ticks)
-        if abs(ticks - tick) > 0.25:
+        tick = self._tick_at(time)
+        if tick is None:
             return None
         if tick % self._period_ticks == 0 and tick != self._watched_tick:
             self._watched_tick = tick
@@ -295,6 +202,12 @@ class EpisodeRunner:
         if self._totals[REACHED] > 0.5:
             return _TARGET_REACHED
         return None
+
+    def _tick_at(self, time: float) -> Optional[int]:
+        """The tick at simulated ``time`` (s), None between two ticks."""
+        ticks = time / self._time_step
+        tick = round(ticks)
+        return tick if abs(ticks - tick) <= 0.25 else None
 
     def _monitor(self, root_context):
         """After every simulator step (while recording): :meth:`_checks`."""
@@ -327,15 +240,15 @@ class EpisodeRunner:
             # The next learning instant, as the tick times are: k h.
             tick = math.floor(now / step + 0.25)
             instant = (tick // self._period_ticks + 1) * self._period_ticks
-            status = self.simulator.AdvanceTo(min(instant * step, end))
-            if status.reason() == (
-                    SimulatorStatus.ReturnReason.kReachedTerminationCondition):
+            stopped = _stop_message(self.simulator.AdvanceTo(
+                min(instant * step, end)))
+            if stopped is not None:
                 # A system's own stop (an event at a tick), unless the
                 # episode had ended by that tick: the checks at a tick
                 # come before its events.
                 ended = self._end_time()
                 return (_TARGET_REACHED if ended is not None and ended
-                        < context.get_time() + quarter else status.message())
+                        < context.get_time() + quarter else stopped)
 
     def _reset(self, episode: int, seed: Optional[int]) -> None:
         context = self.simulator.get_mutable_context()
@@ -397,14 +310,11 @@ class EpisodeRunner:
         end = min(time, limit)
         try:
             if self._recording:
-                status = self.simulator.AdvanceTo(end)
-                found = (status.message() if status.reason() == (
-                    SimulatorStatus.ReturnReason.kReachedTerminationCondition)
-                    else None)
+                found = _stop_message(self.simulator.AdvanceTo(end))
             else:
                 found = self._advance_by_periods(end)
         except (Exception, SystemExit) as error:  # drake's checks exit
-            if self._totals[REACHED] > 0.5:
+            if self._end_time() is not None:
                 # Past the end (the same step reaching the target cannot
                 # also raise: a raising update applies nothing).
                 self._status = STATUS_REACHED
@@ -446,8 +356,7 @@ class EpisodeRunner:
         if self._recording:
             raise ValueError("pause: not while recording")
         context = self.simulator.get_context()
-        ticks = context.get_time() / self._time_step
-        if abs(ticks - round(ticks)) < 0.25:
+        if self._tick_at(context.get_time()) is not None:
             raise ValueError(f"pause: t = {context.get_time()} s is on a "
                              f"tick; pause between two ticks")
         if into is None:

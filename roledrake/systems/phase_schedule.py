@@ -88,8 +88,7 @@ class PhaseScheduledRoleAllocator(TabularRoleAllocator):
                    .GetAtIndex(_PHASE))
 
     def _calc_phase(self, context, output: BasicVector):
-        output.SetAtIndex(0, context.get_discrete_state(
-            self._episode).GetAtIndex(_PHASE))
+        output.SetAtIndex(0, self.phase(context))
 
     def _step(self, context, discrete_state):
         position = self._panel_in.Eval(context)[:self._dim]

@@ -36,10 +36,12 @@ def choose_action(q_row: np.ndarray, u_explore: float, u_pick: float,
         u_explore, u_pick: two uniform samples in [0, 1).
         epsilon: probability of a uniformly random action.
     """
+    values = q_row.tolist()  # a handful of floats: lists beat numpy here
     if u_explore < epsilon:
-        return min(int(u_pick * q_row.size), q_row.size - 1)
-    best = np.flatnonzero(q_row == q_row.max())
-    return int(best[min(int(u_pick * best.size), best.size - 1)])
+        return min(int(u_pick * len(values)), len(values) - 1)
+    top = max(values)
+    best = [action for action, value in enumerate(values) if value == top]
+    return best[min(int(u_pick * len(best)), len(best) - 1)]
 
 
 def td_target(reward: float, discount: float, q_next: np.ndarray,
@@ -47,7 +49,7 @@ def td_target(reward: float, discount: float, q_next: np.ndarray,
     """r + gamma Q(s', a') (SARSA form) or r + gamma max Q(s', .); a
     ``rule`` that is not an :class:`UpdateRule` raises ValueError."""
     bootstrap = (q_next[next_action] if UpdateRule(rule) is UpdateRule.SARSA
-                 else q_next.max())
+                 else max(q_next.tolist()))
     return reward + discount * bootstrap
 
 
@@ -140,7 +142,8 @@ class TabularRoleAllocator(LeafSystem):
                      learning_rate: float, q_next: np.ndarray,
                      a_next: int) -> Optional[EventStatus]:
         """Moves ``q[index]`` one TD step (this allocator's update rule)
-        and writes the table to ``discrete_state``; a non-finite value is
+        and writes that entry to ``discrete_state`` (which Drake fills
+        with the current state before an update); a non-finite value is
         refused instead (the returned status), else None."""
         target = td_target(reward, discount, q_next, a_next,
                            self._update_rule)
@@ -148,9 +151,7 @@ class TabularRoleAllocator(LeafSystem):
         if not math.isfinite(value):
             return self._refuse(context, "non-finite: role_allocator Q "
                                          "update")
-        q = q.copy()
-        q[index] = value
-        discrete_state.set_value(self._q, q)
+        discrete_state.get_mutable_vector(self._q).SetAtIndex(index, value)
         return None
 
     def _refuse(self, context, reason: str) -> EventStatus:

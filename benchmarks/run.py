@@ -30,7 +30,11 @@ is this output):
   counts for that one); what remains of the tick is Drake's C++: the plant,
   SceneGraph, the differential IK, the C++ primitives and the framework's
   event dispatch and caching. The timers themselves cost about a
-  microsecond per call, so the timed tick is slightly longer than (b).
+  microsecond per call, so the timed tick is slightly longer than (b);
+* what issue 12's (b)/(a) target leaves for roledrake's 1 kHz systems
+  once the learner and the runner's checks are paid (each measured as (b)
+  less (b) with it switched off), and the arm learning run at the bare
+  station's own cost against its 60 s target.
 
 ``--quick`` shortens every run so that the whole benchmark takes seconds
 (its figures are then only a smoke test).
@@ -410,6 +414,62 @@ def overhead(scenario: Scenario, ticks: int, repeat: int) -> List[tuple]:
 
 
 # ----------------------------------------------------------------------------
+# What the targets leave room for (issue 12).
+
+# (b)/(a) targets of issue 12.
+RATIO_TARGETS = {"arm": 1.5, "one_dof": 4.0}
+# Wall-time target of the default 30-episode arm run (s).
+LEARNING_RUN_TARGET = 60.0
+# Parts of (b) measured by switching them off: the overrides that do it.
+ABLATIONS = {
+    "the learner (allocator, features, fuzzy encoder at the learning "
+    "period): (b) less (b) with the role fixed":
+        ("learning.mode=fixed",),
+    "the force-sensing chain (F/T sensor model, low-pass): (b) less (b) "
+    "with an ideal sensor and no filter":
+        ("sensing.sensor=ideal", "sensing.filter=none"),
+}
+
+
+def bounds(task: str, scenario: Scenario, ticks: int, repeat: int,
+           costs: Dict[str, float], checks: float) -> List[tuple]:
+    """Rows (figure, µs per tick) of what issue 12's (b)/(a) target leaves
+    for roledrake's 1 kHz systems once the learner and the runner's
+    ``checks`` (the overhead table's) are paid; ``costs`` are the first
+    table's (a) and (b).
+
+    Each part is (b) less (b) with that part switched off (ABLATIONS),
+    CPU time over the first ``ticks`` ticks of episode 0, best of
+    ``repeat`` runs taken in turn; the role held fixed at
+    ``learning.fixed_role`` (the learner's initial role) and the ideal
+    sensor change the trajectory a little, not the work per tick.
+    """
+    duration = ticks * scenario.time_step
+    runners = {None: EpisodeRunner(scenario)}
+    for label, overrides in ABLATIONS.items():
+        runners[label] = EpisodeRunner(load_scenario(overrides=overrides,
+                                                     base=scenario))
+    times = defaultdict(list)
+    for _ in range(repeat):
+        for label, runner in runners.items():
+            times[label].append(cpu_tick_us(runner, duration))
+    best = {label: min(values) for label, values in times.items()}
+    parts = {label: best[None] - best[label] for label in ABLATIONS}
+    ratio = RATIO_TARGETS[task]
+    allowed = (ratio - 1.0) * costs["bare"]
+    learner = next(iter(parts.values()))
+    return [("(a) bare station (first table)", costs["bare"]),
+            ("what roledrake adds now: (b) - (a) (first table)",
+             costs["full"] - costs["bare"]),
+            (f"what the target lets it add: ({ratio:g} - 1) x (a)", allowed),
+            *parts.items(),
+            ("the runner's checks (overhead table)", checks),
+            ("left for every 1 kHz system (operator, sensing chain, "
+             "admittance, metrics, loggers, noise sources): allowed - "
+             "learner - checks", allowed - learner - checks)]
+
+
+# ----------------------------------------------------------------------------
 # Runs and sweeps.
 
 
@@ -492,10 +552,10 @@ def main(argv=None) -> None:
                             soak_time_limit=0.2, repeat=args.repeat)
     lines, figures = [], []
     # Steps: two tick-cost tables, the learning run, two sweeps, the soak,
-    # two breakdowns, two overhead tables, the single systems.
-    # and the sampling profile when perf is there.
+    # two breakdowns, two overhead tables, two bounds tables, the single
+    # systems, and the sampling profile when perf is there.
     profiling = tick_profile.available()
-    bar = Progress(11 + profiling, "benchmark", unit="step")
+    bar = Progress(13 + profiling, "benchmark", unit="step")
 
     def out(line: str) -> None:
         bar.write(line, sys.stdout)
@@ -510,13 +570,14 @@ def main(argv=None) -> None:
         "Meshcat recording | (b)/(a) | real-time factor of (b) | "
         "(b) with the plain reference systems | ticks per run |")
     out("|---|---|---|---|---|---|---|---|")
-    episodes = {}
+    episodes, tick_costs_of, checks = {}, {}, {}
     for task in ("arm", "one_dof"):
         scenario = scenario_for(task, settings.time_limit)
         motion = record_desired_motion(scenario)
         episodes[task] = scenario, motion
         costs = tick_costs(scenario, motion, settings.repeat)
         ticks = round(replay_duration(motion, scenario) / scenario.time_step)
+        tick_costs_of[task] = costs
         for part in ("bare", "full", "recorded", "plain"):
             figure(f"tick cost, {part}", task, costs[part], "us")
         figure("ticks per run", task, ticks, "ticks")
@@ -582,7 +643,28 @@ def main(argv=None) -> None:
             out(f"| {name} | {_cell(each)} | "
                 f"{'–' if count is None else count} | {_cell(total)} |")
             figure(f"overhead: {name}", task, total, "us")
+            if name.startswith("the runner's checks"):
+                checks[task] = total
         bar.update()
+    for task, (scenario, motion) in episodes.items():
+        ticks = min(round(replay_duration(motion, scenario)
+                          / scenario.time_step), OVERHEAD_TICKS)
+        out(f"\n## What the (b)/(a) target leaves, {task} (CPU µs per "
+            f"tick, first {ticks} ticks of episode 0, best of "
+            f"{settings.repeat})\n")
+        out("| figure | µs per tick |")
+        out("|---|---|")
+        for name, value in bounds(task, scenario, ticks, settings.repeat,
+                                  tick_costs_of[task], checks[task]):
+            out(f"| {name} | {value:.1f} |")
+            figure(f"bound: {name}", task, value, "us")
+        bar.update()
+    station_only = tick_costs_of["arm"]["bare"] * run["ticks"] * 1e-6
+    figure("learning run at the bare station's cost", "arm", station_only,
+           "s")
+    out(f"\nThe arm learning run above at the bare station's own cost, "
+        f"(a) x {run['ticks']} ticks: {station_only:.1f} s, against the "
+        f"{LEARNING_RUN_TARGET:g} s target for the whole run.")
     seconds = PROFILE_SECONDS if settings.time_limit is None else min(
         PROFILE_SECONDS, settings.time_limit)
     if profiling:

@@ -379,6 +379,17 @@ OVERHEAD_ROWS = {
 }
 
 
+CHECKS_ROW = ("the runner's checks (per learning period: the non-finite "
+              "watch, the admittance's stop, the target)")
+
+
+def overhead_ticks(scenario: Scenario, motion: PiecewisePolynomial) -> int:
+    """Ticks of the overhead and bounds runs: episode 0's, at most
+    OVERHEAD_TICKS."""
+    return min(round(replay_duration(motion, scenario) / scenario.time_step),
+               OVERHEAD_TICKS)
+
+
 def overhead(scenario: Scenario, ticks: int, repeat: int) -> List[tuple]:
     """Rows (part, µs per instance, instances in (b), µs per tick in (b)).
 
@@ -404,9 +415,7 @@ def overhead(scenario: Scenario, ticks: int, repeat: int) -> List[tuple]:
     best = {kind: min(values) for kind, values in times.items()}
     counts = _instances(runners[None])
     rows = [("(b), CPU", None, None, best[None]),
-            ("the runner's checks (per learning period: the non-finite "
-             "watch, the admittance's stop, the target)", None, 1,
-             best[None] - best["no checks"])]
+            (CHECKS_ROW, None, 1, best[None] - best["no checks"])]
     for kind, label in OVERHEAD_ROWS.items():
         each = (best[kind] - best[None]) / COPIES
         rows.append((label, each, counts[kind], each * counts[kind]))
@@ -630,8 +639,7 @@ def main(argv=None) -> None:
                     figure(f"breakdown {part}: {name}", task, value, "us")
         bar.update()
     for task, (scenario, motion) in episodes.items():
-        ticks = min(round(replay_duration(motion, scenario)
-                          / scenario.time_step), OVERHEAD_TICKS)
+        ticks = overhead_ticks(scenario, motion)
         out(f"\n## Framework overhead, {task}: marginal cost in (b) (CPU "
             f"µs per tick, first {ticks} ticks of episode 0, best of "
             f"{settings.repeat})\n")
@@ -643,12 +651,11 @@ def main(argv=None) -> None:
             out(f"| {name} | {_cell(each)} | "
                 f"{'–' if count is None else count} | {_cell(total)} |")
             figure(f"overhead: {name}", task, total, "us")
-            if name.startswith("the runner's checks"):
+            if name == CHECKS_ROW:
                 checks[task] = total
         bar.update()
     for task, (scenario, motion) in episodes.items():
-        ticks = min(round(replay_duration(motion, scenario)
-                          / scenario.time_step), OVERHEAD_TICKS)
+        ticks = overhead_ticks(scenario, motion)
         out(f"\n## What the (b)/(a) target leaves, {task} (CPU µs per "
             f"tick, first {ticks} ticks of episode 0, best of "
             f"{settings.repeat})\n")

@@ -10,8 +10,9 @@ period (``learning.period``, 10 ms) at a time:
 * action: alpha_1, a ``Box([0.1], [1])`` (``action_space="continuous"``)
   or an index into ``learning.actions`` (``"discrete"``);
 * observation (float32): the features |f_h| (N, >= 0), d|f_h|/dt (N/s),
-  the distance from the start (m, >= 0), |xdd_d| (m/s^2, >= 0), then the
-  current alpha_1 in [0.1, 1];
+  the position feature (m, >= 0: the path left to the target, or the
+  distance from the start, as ``fuzzy.position_feature`` says), |xdd_d|
+  (m/s^2, >= 0), then the current alpha_1 in [0.1, 1];
 * reward: the paper's per-period reward, minus the increase of the
   running cost (OES) over the step;
 * ``terminated`` at the target (or when the loop stops on a fault, with

@@ -429,14 +429,15 @@ def overhead(scenario: Scenario, ticks: int, repeat: int) -> List[tuple]:
 RATIO_TARGETS = {"arm": 1.5, "one_dof": 4.0}
 # Wall-time target of the default 30-episode arm run (s).
 LEARNING_RUN_TARGET = 60.0
-# Parts of (b) measured by switching them off: the overrides that do it.
+# Parts of (b) measured by switching them off: (row label, the overrides
+# that do it).
 ABLATIONS = {
-    "the learner (allocator, features, fuzzy encoder at the learning "
-    "period): (b) less (b) with the role fixed":
-        ("learning.mode=fixed",),
-    "the force-sensing chain (F/T sensor model, low-pass): (b) less (b) "
-    "with an ideal sensor and no filter":
-        ("sensing.sensor=ideal", "sensing.filter=none"),
+    "learner": ("the learner (allocator, features, fuzzy encoder at the "
+                "learning period): (b) less (b) with the role fixed",
+                ("learning.mode=fixed",)),
+    "sensing": ("the force-sensing chain (F/T sensor model, low-pass): (b) "
+                "less (b) with an ideal sensor and no filter",
+                ("sensing.sensor=ideal", "sensing.filter=none")),
 }
 
 
@@ -455,23 +456,24 @@ def bounds(task: str, scenario: Scenario, ticks: int, repeat: int,
     """
     duration = ticks * scenario.time_step
     runners = {None: EpisodeRunner(scenario)}
-    for label, overrides in ABLATIONS.items():
-        runners[label] = EpisodeRunner(load_scenario(overrides=overrides,
-                                                     base=scenario))
+    for part, (_, overrides) in ABLATIONS.items():
+        runners[part] = EpisodeRunner(load_scenario(overrides=overrides,
+                                                    base=scenario))
     times = defaultdict(list)
     for _ in range(repeat):
-        for label, runner in runners.items():
-            times[label].append(cpu_tick_us(runner, duration))
-    best = {label: min(values) for label, values in times.items()}
-    parts = {label: best[None] - best[label] for label in ABLATIONS}
+        for part, runner in runners.items():
+            times[part].append(cpu_tick_us(runner, duration))
+    best = {part: min(values) for part, values in times.items()}
+    shares = {part: best[None] - best[part] for part in ABLATIONS}
     ratio = RATIO_TARGETS[task]
     allowed = (ratio - 1.0) * costs["bare"]
-    learner = next(iter(parts.values()))
+    learner = shares["learner"]
     return [("(a) bare station (first table)", costs["bare"]),
             ("what roledrake adds now: (b) - (a) (first table)",
              costs["full"] - costs["bare"]),
             (f"what the target lets it add: ({ratio:g} - 1) x (a)", allowed),
-            *parts.items(),
+            *((label, shares[part])
+              for part, (label, _) in ABLATIONS.items()),
             ("the runner's checks (overhead table)", checks),
             ("left for every 1 kHz system (operator, sensing chain, "
              "admittance, metrics, loggers, noise sources): allowed - "

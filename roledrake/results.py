@@ -93,6 +93,11 @@ class RunResult:
     wall_time: float
     learning_log: Optional[List[Dict[str, np.ndarray]]] = None
 
+    @property
+    def installations(self) -> int:
+        """Episodes run."""
+        return len(self.episodes)
+
 
 EPISODE_COLUMNS = ("episode", "thf", "tjerk", "oes", "completion_time",
                    "reached", "violations", "mean_alpha", "ticks",

@@ -11,7 +11,8 @@ from __future__ import annotations
 
 import contextlib
 import time
-from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
+from concurrent.futures import (Executor, Future, ProcessPoolExecutor,
+                                as_completed)
 from typing import Callable, Dict, Iterator, List, Optional, Sequence, Tuple
 
 import numpy as np
@@ -40,6 +41,24 @@ def worker_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
         pool.shutdown(wait=False, cancel_futures=True)
         raise
     pool.shutdown(wait=True)
+
+
+class CountingExecutor(Executor):
+    """Passes work to ``executor`` and calls ``on_done(installations)``
+    as each run finishes (for a progress bar); :func:`pool_size` sees the
+    wrapped pool's size."""
+
+    def __init__(self, executor: Executor,
+                 on_done: Callable[[int], None]):
+        self._executor, self._on_done = executor, on_done
+        self._max_workers = pool_size(executor)
+
+    def submit(self, fn, /, *args, **kwargs) -> Future:
+        future = self._executor.submit(fn, *args, **kwargs)
+        future.add_done_callback(
+            lambda f: not f.cancelled() and f.exception() is None
+            and self._on_done(f.result().installations))
+        return future
 
 
 def pool_size(executor: Executor) -> int:

@@ -11,9 +11,9 @@ import pytest
 from roledrake.config import load_scenario
 from roledrake.experiments.bench import (BENCH_PRESETS, HELD_OUT_DRAW,
                                          ORACLE, BenchRun, JobTime, entries,
-                                         oracle_installations,
                                          planned_installations, run_bench)
 from roledrake.experiments.bench_cost import Timing, estimate, fit_timing
+from roledrake.experiments.oracle import oracle_installations
 from roledrake.experiments.leaderboard import (headline, leaderboard,
                                                leaderboard_csv,
                                                leaderboard_markdown,

@@ -8,21 +8,36 @@ import numpy as np
 import pytest
 
 from roledrake import experiments as ex
+from roledrake.experiments.oracle import oracle_installations
 from roledrake.stats import mean_ci
+from roledrake.sweep import CountingExecutor, pool_size
 
 # 2.5 s: the 1-DOF panel reaches the approach phase, not the opening.
 LIMIT = ["task.time_limit=2.5"]
+# Installations of each finished job of the exhaustive fixture's search.
+COUNTED = []
 
 
-def _oracle(search):
+def _oracle(search, counted=None):
     size = ex.OracleSize(search, (0,), (100, 101), actions=(0.2, 0.4))
     with ThreadPoolExecutor(1) as pool:
-        return ex.run_oracle("one_dof", size, pool, LIMIT)
+        return ex.run_oracle("one_dof", size, pool if counted is None else
+                             CountingExecutor(pool, counted.append), LIMIT)
 
 
 @pytest.fixture(scope="module")
 def exhaustive():
-    return _oracle("exhaustive")
+    return _oracle("exhaustive", COUNTED)
+
+
+def test_progress_counts_every_installation_the_oracle_runs(exhaustive):
+    # Each schedule on the training seed, then the best fixed role and the
+    # oracle on each held-out seed (one run when they are the same).
+    tested = len({exhaustive.oracle, (exhaustive.best_fixed,) * 3})
+    assert sum(COUNTED) == 8 + 2 * tested
+    assert oracle_installations(exhaustive.size) == 8 + 2 * 2
+    with ThreadPoolExecutor(3) as pool:
+        assert pool_size(CountingExecutor(pool, print)) == 3
 
 
 def test_exhaustive_oracle_picks_the_lowest_training_oes(exhaustive):

@@ -23,12 +23,12 @@ import numpy as np
 
 from roledrake.config import (AllocatorKind, LearningMode, Scenario,
                               dump_scenario, load_scenario)
-from roledrake.experiments.oracle import (run_oracle, schedule_overrides,
-                                          schedule_text)
+from roledrake.experiments.oracle import (oracle_installations, run_oracle,
+                                          schedule_overrides, schedule_text)
 from roledrake.experiments.presets import OracleSearch, OracleSize
 from roledrake.population import Operator, population
 from roledrake.results import RunResult
-from roledrake.sweep import run_scenario, worker_pool
+from roledrake.sweep import CountingExecutor, run_scenario, worker_pool
 
 # Built-in allocators that learn (trained, then scored frozen).
 LEARNERS = (AllocatorKind.Q_LEARNING, AllocatorKind.FUZZY_Q,
@@ -212,6 +212,11 @@ class TimedRun:
     def episodes(self) -> List[Dict[str, object]]:
         return self.result.episodes
 
+    @property
+    def installations(self) -> int:
+        """Episodes run."""
+        return self.result.installations
+
 
 def peak_force(series: Dict[str, np.ndarray]) -> float:
     """The largest operator force |f_h| (N) of an episode's 100 Hz log
@@ -270,22 +275,6 @@ def run_jobs(executor: Executor, jobs: Dict[tuple, Job]
     return done
 
 
-class CountingExecutor(Executor):
-    """Passes work to ``executor`` and calls ``on_done(installations)``
-    as each run finishes (for a progress bar)."""
-
-    def __init__(self, executor: Executor,
-                 on_done: Callable[[int], None]):
-        self._executor, self._on_done = executor, on_done
-
-    def submit(self, fn, /, *args, **kwargs) -> Future:
-        future = self._executor.submit(fn, *args, **kwargs)
-        future.add_done_callback(
-            lambda f: f.exception() is None
-            and self._on_done(len(f.result().episodes)))
-        return future
-
-
 def training_installations(preset: BenchPreset) -> int:
     """Installations of one learner's training."""
     return (len(preset.training_population()) * len(preset.train_seeds)
@@ -306,18 +295,6 @@ def planned_installations(preset: BenchPreset) -> int:
     return (learners * training_installations(preset)
             + (len(board) + 1) * scoring_installations(preset)
             + oracle_installations(preset.oracle))
-
-
-def oracle_installations(size: OracleSize, phases: int = 3) -> int:
-    """Installations of the oracle's search and held-out scoring: exact
-    for the exhaustive search; for coordinate descent, the constant
-    schedules and two passes over the phases (it stops after one pass
-    without change)."""
-    actions = len(size.actions)
-    schedules = (actions ** phases if size.search == OracleSearch.EXHAUSTIVE
-                 else actions + 2 * phases * (actions - 1))
-    return size.episodes * (schedules * len(size.train_seeds)
-                            + 2 * len(size.test_seeds))
 
 
 def common_overrides(preset: BenchPreset, base: Sequence[str]) -> List[str]:

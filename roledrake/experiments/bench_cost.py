@@ -20,10 +20,10 @@ import numpy as np
 
 from roledrake.config import load_scenario
 from roledrake.experiments.bench import (ORACLE, BenchPreset, Job, JobTime,
-                                         common_overrides, entries,
-                                         oracle_installations, run_jobs,
+                                         common_overrides, entries, run_jobs,
                                          scoring_installations,
                                          training_installations)
+from roledrake.experiments.oracle import oracle_installations
 from roledrake.experiments.presets import OracleSearch
 
 

@@ -42,6 +42,11 @@ class ScheduleRuns:
     wall_time: float
     simulated: float
 
+    @property
+    def installations(self) -> int:
+        """Episodes run, over every schedule."""
+        return sum(len(runs) for runs in self.episodes.values())
+
 
 def schedule_mode(schedule: Schedule) -> Tuple[str, str]:
     """The overrides that run ``schedule`` (alpha_1 per phase) as a phase

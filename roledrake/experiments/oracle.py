@@ -185,6 +185,18 @@ def _coordinate_descent(scores: _Scores, start: Schedule,
     return current
 
 
+def oracle_installations(size: OracleSize) -> int:
+    """Installations of :func:`run_oracle`'s search and held-out scoring:
+    exact for the exhaustive search; for coordinate descent, the constant
+    schedules and two passes over the phases (it stops after one pass
+    without change)."""
+    actions, phases = len(size.actions), len(TASK_PHASES)
+    schedules = (actions ** phases if size.search == OracleSearch.EXHAUSTIVE
+                 else actions + 2 * phases * (actions - 1))
+    return size.episodes * (schedules * len(size.train_seeds)
+                            + 2 * len(size.test_seeds))
+
+
 def run_oracle(task: str, size: OracleSize, executor: Executor,
                extra: Sequence[str] = ()) -> OracleResult:
     """Chooses the best fixed role and the best schedule on the training

@@ -24,9 +24,10 @@ from roledrake.config import (TASKS, AllocatorAlgorithm, ConfigError,
                               load_scenario_text)
 from roledrake.experiments.mechanism import (LearningTrace, learning_trace,
                                              switch_counterfactual)
-from roledrake.experiments.oracle import OracleResult, run_oracle
+from roledrake.experiments.oracle import (OracleResult, oracle_installations,
+                                          run_oracle)
 from roledrake.experiments.presets import FIXED_ROLES, SENSITIVITY, Preset
-from roledrake.sweep import RunResult, run_sweep
+from roledrake.sweep import CountingExecutor, RunResult, run_sweep
 
 # Series of the last five installations are averaged for Figs. 10 and 11.
 SERIES_EPISODES = 5
@@ -279,12 +280,21 @@ def mechanism_cost(plan: Plan) -> float:
                for _, cell in plan.replayed())
 
 
+def oracle_cost(plan: Plan) -> float:
+    """Estimated compute (s) of the plan's oracle searches, each
+    installation costed like any run's (their shared beginnings make the
+    exhaustive search cheaper than this)."""
+    return sum(oracle_installations(size) * EPISODE_COST[task]
+               for task, size in plan.preset.oracle.items())
+
+
 def study_cost(plan: Plan) -> float:
-    """Estimated compute (s) of every distinct run of the plan and its
-    replays."""
+    """Estimated compute (s) of every distinct run of the plan, its
+    replays and its oracle searches."""
     specs = {**_unique(plan.stage_one()),
              **_unique([frozen for frozen, _ in plan.stage_two()])}
-    return sum(spec.cost for spec in specs.values()) + mechanism_cost(plan)
+    return (sum(spec.cost for spec in specs.values()) + mechanism_cost(plan)
+            + oracle_cost(plan))
 
 
 def run_study(preset: Preset, executor: Executor,
@@ -299,9 +309,12 @@ def run_study(preset: Preset, executor: Executor,
     oracle_threads = ThreadPoolExecutor(max(len(preset.oracle), 1),
                                         thread_name_prefix="oracle")
     try:
-        searches = [oracle_threads.submit(run_oracle, task, size, executor,
-                                          plan.time_limit)
-                    for task, size in preset.oracle.items()]
+        searches = [oracle_threads.submit(
+            run_oracle, task, size, executor if progress is None else
+            CountingExecutor(executor, functools.partial(
+                _installations_done, progress, EPISODE_COST[task])),
+            plan.time_limit)
+            for task, size in preset.oracle.items()]
         results, traces, replays = _run_stages(plan, executor, progress)
         study = Study(plan, results, [search.result() for search in searches],
                       traces, replays)
@@ -312,6 +325,12 @@ def run_study(preset: Preset, executor: Executor,
     if progress is not None:
         progress(mechanism_cost(plan))
     return study
+
+
+def _installations_done(progress: Callable[[float], None], cost: float,
+                        installations: int) -> None:
+    """Reports ``installations`` of ``cost`` (s) each to ``progress``."""
+    progress(installations * cost)
 
 
 def _run_stages(plan: Plan, executor: Executor, progress: Progress):

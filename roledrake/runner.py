@@ -411,10 +411,10 @@ class EpisodeRunner:
                 status = "non-finite: role_allocator learned state"
         totals = dict(zip(TOTAL_NAMES, self.system.metrics.GetOutputPort(
             "totals").Eval(self._metrics_context)))
-        reached = bool(totals["reached"] > 0.5)
         # The tick the episode ended on (the one after the tick that
         # reached the target); the logs lose what came after it.
-        completion = totals["ticks"] * self._time_step
+        completion = self._end_time()
+        reached = completion is not None
         if reached and context.get_time() > completion:
             for log in self.system.logs.values():
                 _truncate(log.FindMutableLog(context), int(np.searchsorted(

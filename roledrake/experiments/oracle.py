@@ -187,9 +187,10 @@ def _coordinate_descent(scores: _Scores, start: Schedule,
 
 def oracle_installations(size: OracleSize) -> int:
     """Installations of :func:`run_oracle`'s search and held-out scoring:
-    exact for the exhaustive search; for coordinate descent, the constant
-    schedules and two passes over the phases (it stops after one pass
-    without change)."""
+    exact for the exhaustive search, but for one run fewer per held-out
+    seed when the oracle is the best fixed role; for coordinate descent,
+    the constant schedules and two passes over the phases (it stops after
+    one pass without change)."""
     actions, phases = len(size.actions), len(TASK_PHASES)
     schedules = (actions ** phases if size.search == OracleSearch.EXHAUSTIVE
                  else actions + 2 * phases * (actions - 1))

@@ -5,6 +5,8 @@ The figures of ``scripts/bench_validity.py`` (``docs/bench_validity.md``):
 * :func:`time_step_table`: integral THF (N s) and TJerk (m/s^2) at several
   control periods h, for fixed roles and a learning run;
 * :func:`noise_table`: TJerk with every force-noise source on and off;
+  :func:`noise_share` the ratio of all on to all off over many
+  installations, with its interval;
 * :func:`visitation`: how the learner's fuzzy state is visited;
 * :func:`loop_lag`: ticks from a step of the panel's position to the first
   change of each stage of the loop;
@@ -31,7 +33,7 @@ from roledrake.config import (FEATURE_NAMES, FilterKind, Scenario,
                               load_scenario)
 from roledrake.results import EpisodeResult
 from roledrake.runner import EpisodeRunner
-from roledrake.stats import Estimate, mean_ci
+from roledrake.stats import Estimate, mean_ci, ratio_of_means_ci
 from roledrake.systems.fuzzy import FuzzyStateEncoder
 from roledrake.systems.human import felt_admittance
 from roledrake.systems.sensing import filter_denominator
@@ -134,8 +136,41 @@ def tjerk(task: str, readings: Sequence[str], episodes: int,
           extra: Sequence[str] = (), role: float = 0.4, seed: int = 0
           ) -> float:
     """Mean integral TJerk (m/s^2) of a fixed role."""
-    return means(run(scenario_for(task, readings, [*extra, *fixed(role)],
-                                  seed), episodes))["tjerk_integral"]
+    return float(np.mean(tjerk_values(task, readings, episodes, extra, role,
+                                      seed)))
+
+
+def tjerk_values(task: str, readings: Sequence[str], episodes: int,
+                 extra: Sequence[str] = (), role: float = 0.4, seed: int = 0
+                 ) -> List[float]:
+    """Integral TJerk (m/s^2) of each of ``episodes`` installations of a
+    fixed role."""
+    return [result.tjerk_integral for result in run(scenario_for(
+        task, readings, [*extra, *fixed(role)], seed), episodes)]
+
+
+@dataclasses.dataclass
+class NoiseShare:
+    """TJerk (integral, m/s^2) per installation with every force noise on
+    and with it off (the same installations: the same episode seeds), and
+    the ratio of their means with its 95 % bootstrap interval over the
+    installations."""
+
+    on: List[float]
+    off: List[float]
+    ratio: Estimate
+
+
+def noise_share(task: str, readings: Sequence[str], episodes: int,
+                extra: Sequence[str] = (), role: float = 0.4, seed: int = 0
+                ) -> NoiseShare:
+    """How much the force noise multiplies TJerk, over ``episodes``
+    installations of a fixed role (``extra``: further overrides, e.g.
+    :data:`FILTER_OFF`)."""
+    on = tjerk_values(task, readings, episodes, extra, role, seed)
+    off = tjerk_values(task, readings, episodes, [*extra, *NOISE_OFF], role,
+                       seed)
+    return NoiseShare(on, off, ratio_of_means_ci(on, off))
 
 
 def noise_table(task: str, readings: Sequence[str], episodes: int,

@@ -118,6 +118,18 @@ def mean_ci(values: Sequence[float], level: float = 0.95) -> Estimate:
     return Estimate(mean, mean - half, mean + half, n)
 
 
+def _percentile_interval(statistic, n: int, level: float, resamples: int,
+                         seed: int):
+    """(low, high): the percentile bootstrap interval of ``statistic``,
+    a function of a (resamples, n) array of indices that returns one value
+    per row, from ``resamples`` resamples of n indices drawn with ``seed``."""
+    rng = np.random.default_rng(seed)
+    values = statistic(rng.integers(0, n, size=(resamples, n)))
+    tail = 50.0 * (1.0 - level)
+    low, high = np.percentile(values, [tail, 100.0 - tail])
+    return float(low), float(high)
+
+
 def bootstrap_ci(values: Sequence[float], level: float = 0.95,
                  resamples: int = 2000, seed: int = 0) -> Estimate:
     """Mean of the finite ``values`` with a percentile bootstrap interval
@@ -131,11 +143,33 @@ def bootstrap_ci(values: Sequence[float], level: float = 0.95,
     if n < 2:
         return Estimate(float(data.mean()) if n else math.nan, math.nan,
                         math.nan, n)
-    rng = np.random.default_rng(seed)
-    means = data[rng.integers(0, n, size=(resamples, n))].mean(axis=1)
-    tail = 50.0 * (1.0 - level)
-    low, high = np.percentile(means, [tail, 100.0 - tail])
-    return Estimate(float(data.mean()), float(low), float(high), n)
+    low, high = _percentile_interval(
+        lambda rows: data[rows].mean(axis=1), n, level, resamples, seed)
+    return Estimate(float(data.mean()), low, high, n)
+
+
+def ratio_of_means_ci(numerator: Sequence[float],
+                      denominator: Sequence[float], level: float = 0.95,
+                      resamples: int = 2000, seed: int = 0) -> Estimate:
+    """mean(numerator) / mean(denominator) over pairs (the same run or
+    installation), with a percentile bootstrap interval that resamples
+    the pairs (a fixed ``seed``); pairs with a non-finite member are
+    dropped; with n < 2 the interval is NaN."""
+    a = np.asarray(numerator, dtype=float)
+    b = np.asarray(denominator, dtype=float)
+    if a.shape != b.shape:
+        raise ValueError(f"paired samples differ in shape: {a.shape}, "
+                         f"{b.shape}")
+    keep = np.isfinite(a) & np.isfinite(b)
+    a, b = a[keep], b[keep]
+    n = a.size
+    ratio = float(a.mean() / b.mean()) if n else math.nan
+    if n < 2:
+        return Estimate(ratio, math.nan, math.nan, n)
+    low, high = _percentile_interval(
+        lambda rows: a[rows].mean(axis=1) / b[rows].mean(axis=1), n, level,
+        resamples, seed)
+    return Estimate(ratio, low, high, n)
 
 
 def paired_difference(a: Sequence[float], b: Sequence[float],

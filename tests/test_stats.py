@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from roledrake.stats import (Estimate, bootstrap_ci, incomplete_beta,
-                             mean_ci,
-                             paired_difference, pearson, plateau_test,
-                             slope_ci, t_cdf, t_quantile)
+                             mean_ci, paired_difference, pearson,
+                             plateau_test, ratio_of_means_ci, slope_ci,
+                             t_cdf, t_quantile)
 
 
 @pytest.mark.parametrize("df, expected", [
@@ -101,3 +101,19 @@ def test_bootstrap_ci_stays_in_the_range_where_t_does_not():
     assert 1.0 <= estimate.low < estimate.mean < estimate.high <= 30.0
     assert estimate == bootstrap_ci(values)           # fixed seed
     assert math.isnan(bootstrap_ci([5.0, math.nan]).low)   # n = 1
+
+
+def test_ratio_of_means_ci_resamples_pairs():
+    # A constant ratio per pair: every resample gives it.
+    exact = ratio_of_means_ci([2.0, 4.0, 6.0], [1.0, 2.0, 3.0])
+    assert (exact.mean, exact.low, exact.high, exact.n) == (2.0, 2.0, 2.0, 3)
+    # The ratio of the means, not the mean of the ratios (1 and 3 -> 2).
+    estimate = ratio_of_means_ci([1.0, 9.0], [1.0, 3.0])
+    assert estimate.mean == pytest.approx(2.5)
+    assert 1.0 <= estimate.low < estimate.mean < estimate.high <= 3.0
+    assert estimate == ratio_of_means_ci([1.0, 9.0], [1.0, 3.0])  # seed
+    # A pair with a non-finite member is dropped; n = 1 has no interval.
+    single = ratio_of_means_ci([4.0, math.nan], [2.0, 1.0])
+    assert single.mean == 2.0 and single.n == 1 and math.isnan(single.low)
+    with pytest.raises(ValueError, match="differ in shape"):
+        ratio_of_means_ci([1.0, 2.0], [1.0])

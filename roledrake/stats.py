@@ -3,7 +3,8 @@
 The claims' intervals are two-sided Student-t confidence intervals across
 independent runs (seeds x operators); the figures draw percentile
 bootstrap intervals (:func:`bootstrap_ci`), which stay within the range of
-the values. The t quantile is computed exactly
+the values, and the bench's noise share a paired bootstrap interval of a
+ratio of means (:func:`ratio_of_means_ci`). The t quantile is computed exactly
 from the regularised incomplete beta function (Numerical Recipes' continued
 fraction), so no statistics package is needed.
 """

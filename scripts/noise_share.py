@@ -12,17 +12,9 @@ import argparse
 import time
 
 from roledrake import bench
+from roledrake.experiments.claims import sign_test
 
 LINE = 3.0  # issue 10: noise on at most 3x noise off
-
-
-def verdict(ratio) -> str:
-    """holds / refuted / inconclusive against LINE, from the interval."""
-    if ratio.below(LINE):
-        return "holds"
-    if ratio.above(LINE):
-        return "refuted"
-    return "inconclusive"
 
 
 def main() -> None:
@@ -44,7 +36,7 @@ def main() -> None:
                                   args.role, args.seed)
         on, off = (sum(v) / len(v) for v in (share.on, share.off))
         print(f"| {label} | {on:.4g} | {off:.4g} | {share.ratio.text()} | "
-              f"{verdict(share.ratio)} |")
+              f"{sign_test(share.ratio, LINE, above=False)} |")
     print(f"\n({time.time() - start:.0f} s)")
 
 

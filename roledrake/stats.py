@@ -1,12 +1,15 @@
-"""Statistics for the reproduction, in plain numpy.
+"""Statistics for the bench and the reproduction (numpy and scipy.stats).
 
-The claims' intervals are two-sided Student-t confidence intervals across
-independent runs (seeds x operators); the figures draw percentile
-bootstrap intervals (:func:`bootstrap_ci`), which stay within the range of
-the values, and the bench's noise share a paired bootstrap interval of a
-ratio of means (:func:`ratio_of_means_ci`). The t quantile is computed exactly
-from the regularised incomplete beta function (Numerical Recipes' continued
-fraction), so no statistics package is needed.
+- Quantities that may take either sign (differences, slopes): the mean
+  with a two-sided Student-t interval (:func:`mean_ci`).
+- Positive or non-negative quantities (OES, forces, times): the mean with a
+  bootstrap interval (:func:`positive_mean_ci`, BCa from scipy.stats), which
+  stays within the values' range and so never goes below zero.
+- Ratios of positive quantities (an allocator's OES over a reference's on
+  the same units): the geometric mean of the paired ratios with a t
+  interval on their logarithms, back-transformed (:func:`ratio_ci`). Its
+  interval is positive, and that of B/A is the reciprocal of A/B's.
+- A family of comparisons: Holm's step-down adjustment (:func:`holm`).
 """
 
 from __future__ import annotations
@@ -16,66 +19,7 @@ import math
 from typing import Sequence
 
 import numpy as np
-
-
-def _beta_continued_fraction(a: float, b: float, x: float) -> float:
-    """Continued fraction of the incomplete beta function (Lentz)."""
-    tiny, qab, qap, qam = 1e-300, a + b, a + 1.0, a - 1.0
-    c, d = 1.0, 1.0 - qab * x / qap
-    d = 1.0 / (d if abs(d) > tiny else tiny)
-    h = d
-    for m in range(1, 300):
-        m2 = 2 * m
-        for numerator in (m * (b - m) * x / ((qam + m2) * (a + m2)),
-                          -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2))):
-            d = 1.0 + numerator * d
-            d = 1.0 / (d if abs(d) > tiny else tiny)
-            c = 1.0 + numerator / c
-            c = c if abs(c) > tiny else tiny
-            h *= d * c
-        if abs(d * c - 1.0) < 1e-15:
-            break
-    return h
-
-
-def incomplete_beta(a: float, b: float, x: float) -> float:
-    """Regularised incomplete beta I_x(a, b) for x in [0, 1]."""
-    if x <= 0.0:
-        return 0.0
-    if x >= 1.0:
-        return 1.0
-    log_front = (math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b)
-                 + a * math.log(x) + b * math.log1p(-x))
-    if x < (a + 1.0) / (a + b + 2.0):
-        return math.exp(log_front) * _beta_continued_fraction(a, b, x) / a
-    return 1.0 - (math.exp(log_front)
-                  * _beta_continued_fraction(b, a, 1.0 - x) / b)
-
-
-def t_cdf(t: float, df: float) -> float:
-    """Cumulative distribution of Student's t with ``df`` degrees."""
-    tail = 0.5 * incomplete_beta(df / 2.0, 0.5, df / (df + t * t))
-    return 1.0 - tail if t >= 0 else tail
-
-
-def t_quantile(probability: float, df: float) -> float:
-    """Quantile of Student's t (e.g. 0.975 for a two-sided 95 % CI)."""
-    if not 0.0 < probability < 1.0:
-        raise ValueError(f"probability {probability} not in (0, 1)")
-    if probability < 0.5:
-        return -t_quantile(1.0 - probability, df)
-    low, high = 0.0, 1.0
-    while t_cdf(high, df) < probability:
-        high *= 2.0
-    for _ in range(200):
-        middle = 0.5 * (low + high)
-        if t_cdf(middle, df) < probability:
-            low = middle
-        else:
-            high = middle
-        if high - low < 1e-12 * max(1.0, high):
-            break
-    return 0.5 * (low + high)
+from scipy import stats as scipy_stats
 
 
 @dataclasses.dataclass(frozen=True)
@@ -87,6 +31,8 @@ class Estimate:
     low: float
     high: float
     n: int
+    # Two-sided p value of the test the interval inverts (NaN if none).
+    p_value: float = math.nan
 
     def above(self, value: float = 0.0) -> bool:
         """The whole interval lies above ``value``."""
@@ -104,6 +50,11 @@ class Estimate:
                 f"{self.high:.{digits}g}]")
 
 
+def _t_quantile(probability: float, df: float) -> float:
+    """Quantile of Student's t (0.975 for a two-sided 95 % interval)."""
+    return float(scipy_stats.t.ppf(probability, df))
+
+
 def mean_ci(values: Sequence[float], level: float = 0.95) -> Estimate:
     """Mean of the finite ``values`` with its t-based confidence interval."""
     data = np.asarray(values, dtype=float)
@@ -114,7 +65,7 @@ def mean_ci(values: Sequence[float], level: float = 0.95) -> Estimate:
     mean = float(data.mean())
     if n < 2:
         return Estimate(mean, math.nan, math.nan, n)
-    half = (t_quantile(0.5 + level / 2.0, n - 1)
+    half = (_t_quantile(0.5 + level / 2.0, n - 1)
             * float(data.std(ddof=1)) / math.sqrt(n))
     return Estimate(mean, mean - half, mean + half, n)
 
@@ -133,20 +84,77 @@ def _percentile_interval(statistic, n: int, level: float, resamples: int,
 
 def bootstrap_ci(values: Sequence[float], level: float = 0.95,
                  resamples: int = 2000, seed: int = 0) -> Estimate:
-    """Mean of the finite ``values`` with a percentile bootstrap interval
-    (``resamples`` resamples, a fixed ``seed``: the same values give the
-    same interval). The interval lies within the values' range, so it
-    respects the quantity's (a force or a time never gets a band below
-    zero); with n < 2 it is NaN."""
+    """Mean of the finite ``values`` with a BCa bootstrap interval
+    (scipy.stats.bootstrap, ``resamples`` resamples drawn with ``seed``:
+    the same values give the same interval). The interval lies within the
+    values' range, so that of a positive quantity (a force, a time, OES)
+    never goes below zero; with n < 2 it is NaN, and a sample of one value
+    repeated has the interval [value, value]."""
     data = np.asarray(values, dtype=float)
     data = data[np.isfinite(data)]
     n = data.size
     if n < 2:
         return Estimate(float(data.mean()) if n else math.nan, math.nan,
                         math.nan, n)
-    low, high = _percentile_interval(
-        lambda rows: data[rows].mean(axis=1), n, level, resamples, seed)
-    return Estimate(float(data.mean()), low, high, n)
+    mean = float(data.mean())
+    if np.ptp(data) == 0.0:
+        return Estimate(mean, mean, mean, n)
+    result = scipy_stats.bootstrap(
+        (data,), np.mean, confidence_level=level, n_resamples=resamples,
+        method="BCa", rng=np.random.default_rng(seed))
+    low, high = (float(result.confidence_interval.low),
+                 float(result.confidence_interval.high))
+    if not (math.isfinite(low) and math.isfinite(high)):
+        low, high = _percentile_interval(lambda rows: data[rows].mean(axis=1),
+                                         n, level, resamples, seed)
+    # BCa's bounds are bootstrap means: inside the range but for rounding.
+    low, high = max(low, float(data.min())), min(high, float(data.max()))
+    return Estimate(mean, low, high, n)
+
+
+def geometric_mean_ci(values: Sequence[float],
+                      level: float = 0.95) -> Estimate:
+    """Geometric mean of the finite positive ``values`` with the t interval
+    of their mean logarithm, back-transformed (always positive); the p
+    value tests a geometric mean of 1 (two-sided)."""
+    data = np.asarray(values, dtype=float)
+    data = data[np.isfinite(data) & (data > 0)]
+    logs = mean_ci(np.log(data), level)
+    p_value = (float(scipy_stats.ttest_1samp(np.log(data), 0.0).pvalue)
+               if data.size >= 2 and np.ptp(np.log(data)) > 0 else math.nan)
+    return Estimate(math.exp(logs.mean) if data.size else math.nan,
+                    math.exp(logs.low), math.exp(logs.high), logs.n, p_value)
+
+
+def ratio_ci(numerator: Sequence[float], denominator: Sequence[float],
+             level: float = 0.95) -> Estimate:
+    """Paired ratio of positive quantities (the same unit under two
+    entries): the geometric mean of numerator / denominator with a t
+    interval on the log ratios, back-transformed, and the p value of a
+    ratio of 1. Pairs with a non-finite or non-positive member are dropped.
+    ``ratio_ci(b, a)`` is exactly the reciprocal of ``ratio_ci(a, b)``."""
+    a = np.asarray(numerator, dtype=float)
+    b = np.asarray(denominator, dtype=float)
+    if a.shape != b.shape:
+        raise ValueError(f"paired samples differ in shape: {a.shape}, "
+                         f"{b.shape}")
+    keep = np.isfinite(a) & np.isfinite(b) & (a > 0) & (b > 0)
+    return geometric_mean_ci(a[keep] / b[keep], level)
+
+
+def holm(p_values: Sequence[float]) -> np.ndarray:
+    """Holm's step-down adjusted p values of a family of tests (NaN stays
+    NaN and does not count in the family): reject test i at family-wise
+    level a when its adjusted p value is below a."""
+    p = np.asarray(p_values, dtype=float)
+    adjusted = np.full(p.shape, math.nan)
+    finite = np.flatnonzero(np.isfinite(p))
+    order = finite[np.argsort(p[finite], kind="stable")]
+    running = 0.0
+    for rank, index in enumerate(order):
+        running = max(running, min(1.0, (order.size - rank) * p[index]))
+        adjusted[index] = running
+    return adjusted
 
 
 def ratio_of_means_ci(numerator: Sequence[float],
@@ -211,7 +219,7 @@ def slope_ci(x: Sequence[float], y: Sequence[float],
     residual = y - y.mean() - b * centred
     se = math.sqrt(float(residual @ residual) / (n - 2)
                    / float(centred @ centred))
-    half = t_quantile(0.5 + level / 2.0, n - 2) * se
+    half = _t_quantile(0.5 + level / 2.0, n - 2) * se
     return Estimate(b, b - half, b + half, n)
 
 

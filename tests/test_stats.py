@@ -1,29 +1,18 @@
-"""The reproduction's statistics against hand-computed values."""
+"""The bench's and the reproduction's statistics against hand-computed
+values, and the properties every printed interval must have."""
 
 import math
 
 import numpy as np
 import pytest
 
-from roledrake.stats import (Estimate, bootstrap_ci, incomplete_beta,
-                             mean_ci, paired_difference, pearson,
-                             plateau_test, ratio_of_means_ci, slope_ci,
-                             t_cdf, t_quantile)
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-
-@pytest.mark.parametrize("df, expected", [
-    (1, 12.7062), (2, 4.3027), (4, 2.7764), (9, 2.2622), (29, 2.0452),
-    (10000, 1.9602)])
-def test_t_quantile_matches_tables(df, expected):
-    assert t_quantile(0.975, df) == pytest.approx(expected, abs=1e-4)
-    assert t_quantile(0.025, df) == pytest.approx(-expected, abs=1e-4)
-
-
-def test_t_cdf_and_incomplete_beta():
-    assert t_cdf(0.0, 5) == pytest.approx(0.5)
-    assert incomplete_beta(1.0, 1.0, 0.3) == pytest.approx(0.3)
-    # t with 1 degree of freedom is Cauchy: F(1) = 3/4.
-    assert t_cdf(1.0, 1) == pytest.approx(0.75)
+from roledrake.stats import (Estimate, bootstrap_ci, geometric_mean_ci,
+                             holm, mean_ci, paired_difference, pearson,
+                             plateau_test, ratio_ci, ratio_of_means_ci,
+                             slope_ci)
 
 
 def test_mean_ci_of_a_known_sample():
@@ -117,3 +106,59 @@ def test_ratio_of_means_ci_resamples_pairs():
     assert single.mean == 2.0 and single.n == 1 and math.isnan(single.low)
     with pytest.raises(ValueError, match="differ in shape"):
         ratio_of_means_ci([1.0, 2.0], [1.0])
+
+
+positive = st.floats(min_value=1e-3, max_value=1e4, allow_nan=False)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(positive, min_size=2, max_size=30))
+def test_no_interval_of_a_positive_quantity_goes_below_zero(values):
+    for estimate in (bootstrap_ci(values), geometric_mean_ci(values)):
+        assert estimate.low > 0 and estimate.high >= estimate.low
+    # The bootstrap's bounds are resampled means: within the values' range.
+    estimate = bootstrap_ci(values)
+    assert min(values) * (1 - 1e-9) <= estimate.low
+    assert estimate.high <= max(values) * (1 + 1e-9)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(positive, positive), min_size=2, max_size=30))
+def test_a_ratio_interval_is_positive_and_b_over_a_is_its_reciprocal(pairs):
+    a, b = (np.array(side) for side in zip(*pairs))
+    forward, backward = ratio_ci(a, b), ratio_ci(b, a)
+    assert forward.low > 0
+    assert forward.mean * backward.mean == pytest.approx(1.0)
+    assert forward.low * backward.high == pytest.approx(1.0)
+    assert forward.high * backward.low == pytest.approx(1.0)
+    if math.isfinite(forward.p_value):
+        assert forward.p_value == pytest.approx(backward.p_value)
+
+
+def test_ratio_ci_is_a_geometric_mean_with_a_log_t_interval():
+    # Ratios 1/2, 2, 4: logs -ln 2, ln 2, 2 ln 2; mean ln 2 / ... by hand.
+    logs = np.log([0.5, 2.0, 4.0])
+    half = 4.302652729911275 * logs.std(ddof=1) / math.sqrt(3)   # t(0.975, 2)
+    estimate = ratio_ci([1.0, 2.0, 4.0], [2.0, 1.0, 1.0])
+    assert estimate.mean == pytest.approx(math.exp(logs.mean()))
+    assert estimate.low == pytest.approx(math.exp(logs.mean() - half))
+    assert estimate.high == pytest.approx(math.exp(logs.mean() + half))
+    assert 0 < estimate.p_value < 1
+    # A pair with a non-finite or non-positive member is dropped.
+    assert ratio_ci([1.0, 2.0, math.nan, 0.0], [1.0, 1.0, 1.0, 1.0]).n == 2
+    with pytest.raises(ValueError, match="differ in shape"):
+        ratio_ci([1.0, 2.0], [1.0])
+
+
+def test_bootstrap_ci_of_a_constant_sample_is_that_value():
+    assert bootstrap_ci([2.5, 2.5, 2.5]) == Estimate(2.5, 2.5, 2.5, 3)
+
+
+def test_holm_by_hand():
+    # Sorted 0.01, 0.03, 0.04: 3 x 0.01, max(0.03, 2 x 0.03), max(., 0.04).
+    adjusted = holm([0.04, 0.01, math.nan, 0.03])
+    assert adjusted[[0, 1, 3]] == pytest.approx([0.06, 0.03, 0.06])
+    assert math.isnan(adjusted[2])
+    assert holm([0.9, 0.01]) == pytest.approx([0.9, 0.02])
+    assert holm([0.9, 0.8]) == pytest.approx([1.0, 1.0])
+    assert holm([]).size == 0

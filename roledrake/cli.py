@@ -1,5 +1,5 @@
 """Command line: ``roledrake run``, ``config``, ``evaluate``, ``show``,
-``reproduce`` and ``bench``."""
+``reproduce``, ``bench`` and ``oracle``."""
 
 from __future__ import annotations
 
@@ -31,6 +31,7 @@ roledrake: Q-learning role allocation for physical human-robot cooperation
                                   its learned policy, frozen, on new seeds
   roledrake reproduce --preset tiny             the paper's claims rerun
   roledrake bench --preset tiny                 allocators on one bench
+  roledrake oracle                the room to win on the 1-DOF model
 
 Every error prints one line naming the problem and exits with status 2.
 """
@@ -162,6 +163,23 @@ def build_parser() -> argparse.ArgumentParser:
                                     "full"))
     reproduce.add_argument("--workers", type=int, default=2)
     reproduce.add_argument("--out", type=Path, default=Path("reproduction"))
+    oracle = commands.add_parser(
+        "oracle", help="the room to win: the best phase schedule against "
+                       "the best fixed role",
+        description="Chooses the best fixed role and the best schedule of "
+                    "one alpha_1 per task phase on training seeds, scores "
+                    "both on held-out seeds, prints the table, the "
+                    "search's cost per schedule and the wall time, and "
+                    "writes oracle.json and oracle.md (docs/bench.md). "
+                    "one_dof: exhaustive over 216 schedules, about 20 min "
+                    "on 2 cores the first time; a rerun reads the search "
+                    "back from its result file (in $ROLEDRAKE_CACHE, "
+                    "default ~/.cache/roledrake).")
+    oracle.add_argument("--task", choices=sorted(TASKS), action="append",
+                        help="task to search (repeatable; default: "
+                             "one_dof)")
+    oracle.add_argument("--workers", type=int, default=2)
+    oracle.add_argument("--out", type=_path, default=Path("oracle"))
     bench = commands.add_parser(
         "bench", help="every allocator against a population of operators: "
                       "a leaderboard",
@@ -399,8 +417,17 @@ def _bench(args) -> int:
                          args.estimate, " ".join(args.argv), args.timings)
 
 
+def _oracle(args) -> int:
+    if args.workers < 1:
+        raise UsageError("--workers must be at least 1")
+    from roledrake.experiments.oracle_command import oracle_command
+    _check_writable(args.out, "output folder")
+    return oracle_command(list(dict.fromkeys(args.task or ["one_dof"])),
+                          args.workers, args.out, " ".join(args.argv))
+
+
 _COMMANDS = {"run": _run, "show": _show, "evaluate": _evaluate,
-             "reproduce": _reproduce, "bench": _bench}
+             "reproduce": _reproduce, "bench": _bench, "oracle": _oracle}
 
 
 def run_command(argv: Optional[List[str]] = None) -> int:

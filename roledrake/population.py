@@ -4,8 +4,9 @@ ranges of docs/operator.md ("A sampled population").
 An operator of the population is a ``(stratum, draw)`` pair: the draw
 seeds one value per sampled parameter (:data:`PARAMETERS`), and the
 stratum is a named variant (``operator.variant``) whose factors then
-scale those values as they scale the nominal operator's. The same draw in
-two strata is the same person in two moods, so strata are paired.
+scale those values as they scale the nominal operator's. Every operator
+of a population has a draw of its own (strata are not paired), so each is
+an independent person: the unit of replication of the bench.
 Parameters not sampled keep their defaults.
 """
 
@@ -121,8 +122,12 @@ def draw_values(draw: int) -> Dict[str, float]:
     return values
 
 
-def population(strata: Sequence[str], draws: Sequence[int]
+def population(strata: Sequence[str], first_draw: int, per_stratum: int
                ) -> List[Operator]:
-    """Every draw in every stratum, stratum by stratum."""
+    """``per_stratum`` operators in every stratum, stratum by stratum,
+    each of its own draw: ``first_draw`` + stratum index x ``per_stratum``
+    + its index in the stratum."""
     return [Operator(stratum, draw, draw_values(draw))
-            for stratum in strata for draw in draws]
+            for index, stratum in enumerate(strata)
+            for draw in range(first_draw + index * per_stratum,
+                              first_draw + (index + 1) * per_stratum)]

@@ -169,7 +169,7 @@ def main() -> None:
     runs = score(model, normaliser, preset, preset.held_out_population())
     references = fixed.result()
     runs += references.runs
-    board = leaderboard(runs)
+    board = leaderboard(runs, references.best_fixed)
     table = leaderboard_markdown(board,
                                  oracle_label(references.oracle_schedule))
     for name, text in (("runs.csv", runs_csv(runs)),

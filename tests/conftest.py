@@ -28,3 +28,12 @@ def record_watch_times(runner):
 @pytest.fixture
 def rng():
     return np.random.default_rng(0)
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _oracle_result_files(tmp_path_factory):
+    """Oracle searches keep their result files in a folder of the test
+    session's own (never the user's cache), for subprocesses too."""
+    import os
+    os.environ["ROLEDRAKE_CACHE"] = str(tmp_path_factory.mktemp("cache"))
+    yield

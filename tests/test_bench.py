@@ -4,6 +4,7 @@ end."""
 
 import csv
 import io
+import re
 
 import numpy as np
 import pytest
@@ -20,6 +21,7 @@ from roledrake.experiments.leaderboard import (headline, leaderboard,
                                                runs_csv)
 from roledrake.experiments.presets import OracleSearch, OracleSize
 from roledrake.population import PARAMETERS, Operator, draw_values, population
+from roledrake.stats import holm
 
 
 def _run(allocator, operator, *oes, stratum="nominal"):
@@ -39,42 +41,95 @@ def test_the_leaderboard_by_hand():
             _run(ORACLE, 2, 10.0),
             _run("mine", 1, 5.5),
             _run("mine", 2, 9.0)]
-    board = leaderboard(runs)
-    assert board.best_fixed == "fixed 0.4"           # mean 15.5 < 30
+    board = leaderboard(runs, "fixed 0.4")
+    assert board.best_fixed == board.hindsight_fixed == "fixed 0.4"
     ratio = board.estimates["mine"]["ratio_to_best_fixed"]
-    # Paired ratios 5.5 / 11 = 0.5 and 9 / 20 = 0.45: mean 0.475; the t
-    # interval with one degree of freedom: 12.706 x 0.0354 / sqrt 2.
-    assert ratio.mean == pytest.approx(0.475)
-    half = 12.7062047 * 0.0353553 / 2 ** 0.5
+    # Paired ratios 5.5 / 11 = 0.5 and 9 / 20 = 0.45: their geometric
+    # mean, and the t interval (one degree of freedom) of their logs.
+    logs = np.log([0.5, 0.45])
+    half = 12.7062047 * logs.std(ddof=1) / 2 ** 0.5
+    assert ratio.mean == pytest.approx(0.45 ** 0.5 * 0.5 ** 0.5)
     assert (ratio.low, ratio.high) == pytest.approx(
-        (0.475 - half, 0.475 + half), rel=1e-5)
+        tuple(np.exp(logs.mean() + [-half, half])), rel=1e-6)
     # To the oracle: 5.5 / 11 = 0.5 and 9 / 10 = 0.9.
     assert board.estimates["mine"]["ratio_to_oracle"].mean == \
-        pytest.approx(0.7)
+        pytest.approx((0.5 * 0.9) ** 0.5)
     assert board.estimates["mine"]["peak_force"].mean == 30.0
     assert board.order() == ["mine", ORACLE, "fixed 0.4", "fixed 0.8"]
     assert board.contenders() == ["mine"]
-    assert board.winners() == ["mine"]   # [0.157, 0.793], below 1
+    # t = -14.2 on 1 degree of freedom: p = 0.045, alone in its family.
+    assert board.holm_p["mine"] == pytest.approx(ratio.p_value)
+    assert ratio.p_value == pytest.approx(0.0449, abs=1e-3)
+    assert board.winners() == ["mine"]
     rows = list(csv.DictReader(io.StringIO(leaderboard_csv(board))))
     assert {"allocator": "mine", "quantity": "oes"}.items() <= rows[0].items()
     assert headline(board).startswith(
-        "Yes: mine beats the best fixed role (fixed 0.4)")
+        "Yes: mine beats the best fixed role (fixed 0.4, chosen on "
+        "training units)")
+    assert "Holm-corrected over the 1 allocators" in headline(board)
     assert "| oracle (0.4, 0.6, 0.8) |" in leaderboard_markdown(
         board, "oracle (0.4, 0.6, 0.8)")
 
 
-def test_a_winner_needs_its_whole_interval_below_one():
-    # Ratios 0.5, 1.4, 0.9: mean 0.93, but the interval reaches past 1;
-    # the oracle, below 1 throughout, is a reference, not a winner.
+def test_the_best_fixed_role_is_the_one_chosen_on_training_units():
     runs = [_run("fixed 0.4", op, 10.0) for op in (1, 2, 3)] + [
-        _run(ORACLE, op, 5.0 + op / 10) for op in (1, 2, 3)] + [
-        _run("mine", 1, 5.0), _run("mine", 2, 14.0), _run("mine", 3, 9.0)]
-    board = leaderboard(runs)
-    assert board.estimates["mine"]["ratio_to_best_fixed"].mean == \
-        pytest.approx(0.9333333)
-    assert board.winners() == [] and board.losers() == []
-    assert headline(board).startswith(
-        "No: no allocator beats the best fixed role (fixed 0.4)")
+        _run("fixed 0.8", op, 20.0) for op in (1, 2, 3)] + [
+        _run(ORACLE, op, 9.0) for op in (1, 2, 3)] + [
+        _run("mine", op, 15.0 + op / 10) for op in (1, 2, 3)]
+    board = leaderboard(runs, "fixed 0.8")
+    assert (board.best_fixed, board.hindsight_fixed) == ("fixed 0.8",
+                                                        "fixed 0.4")
+    mine = board.estimates["mine"]
+    assert mine["ratio_to_best_fixed"].below(1.0)
+    assert mine["ratio_to_hindsight_fixed"].above(1.0)
+    with pytest.raises(ValueError, match="best_fixed"):
+        leaderboard(runs, "fixed 0.6")
+
+
+def test_the_headline_family_is_holm_corrected():
+    # Two allocators, each below 1 on its own (p 0.029 and 0.037), neither
+    # once Holm has adjusted the family (0.059 both).
+    fixed = [_run("fixed 0.4", op, 10.0) for op in range(1, 5)]
+    oracle = [_run(ORACLE, op, 5.0) for op in range(1, 5)]
+    a = [_run("a", op, value) for op, value in
+         zip(range(1, 5), (8.5, 8.8, 9.7, 8.6))]
+    b = [_run("b", op, value) for op, value in
+         zip(range(1, 5), (9.4, 7.6, 8.4, 8.8))]
+    board = leaderboard(fixed + oracle + a + b, "fixed 0.4")
+    raw = [board.estimates[name]["ratio_to_best_fixed"].p_value
+           for name in ("a", "b")]
+    assert raw == pytest.approx([0.0294, 0.0375], abs=1e-3)
+    assert all(board.estimates[n]["ratio_to_best_fixed"].below(1.0)
+               for n in ("a", "b"))
+    np.testing.assert_allclose([board.holm_p[n] for n in ("a", "b")],
+                               holm(raw))
+    assert board.winners() == []
+    assert headline(board).startswith("No: no allocator beats")
+    assert "Holm-corrected over the 2 allocators" in headline(board)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_no_printed_interval_of_a_positive_quantity_goes_below_zero(seed):
+    rng = np.random.default_rng(seed)
+    names = ["fixed 0.4", "fixed 0.8", ORACLE, "mine"]
+    runs = []
+    for op in range(6):
+        for name in names:
+            run = _run(name, op, *np.exp(rng.normal(1.0, 1.5, size=2)))
+            for episode in run.episodes:
+                for field in ("thf", "tjerk", "completion_time",
+                              "peak_force", "oscillation_index"):
+                    episode[field] = float(np.exp(rng.normal(0, 2)))
+                episode["violations"] = int(rng.integers(0, 3))
+            runs.append(run)
+    board = leaderboard(runs, "fixed 0.4")
+    page = leaderboard_markdown(board, "oracle (0.4, 0.6, 0.8)")
+    bounds = re.findall(r"\[(-?[0-9.e+-]+), (-?[0-9.e+-]+)\]", page)
+    assert len(bounds) > 40
+    assert all(float(low) >= 0 for low, _ in bounds)
+    for quantities in board.estimates.values():
+        for estimate in quantities.values():
+            assert estimate.low >= 0 and estimate.low <= estimate.high
 
 
 def test_the_ratio_by_stratum_keeps_its_units_apart():
@@ -84,8 +139,8 @@ def test_the_ratio_by_stratum_keeps_its_units_apart():
             _run(ORACLE, 1, 10.0, stratum="noisy"),
             _run("mine", 1, 5.0), _run("mine", 2, 7.0),
             _run("mine", 1, 30.0, stratum="noisy")]
-    strata = leaderboard(runs).strata["mine"]
-    assert strata["nominal"].mean == pytest.approx(0.6)
+    strata = leaderboard(runs, "fixed 0.4").strata["mine"]
+    assert strata["nominal"].mean == pytest.approx((0.5 * 0.7) ** 0.5)
     assert strata["noisy"].mean == pytest.approx(3.0)
 
 
@@ -103,12 +158,15 @@ def test_operators_are_drawn_by_seed_inside_their_ranges():
                 parameter.fields, parameter.lows, parameter.highs)]
             if not parameter.log:
                 assert shares == pytest.approx([shares[0]] * len(shares))
-    # A draw is the same person in every stratum, its variant on top.
-    people = population(("nominal", "noisy"), (7,))
-    assert people[0].values == people[1].values
-    scenario = load_scenario(task="one_dof", overrides=people[1].overrides())
+    # Every operator is a draw of its own, its variant on top.
+    people = population(("nominal", "noisy"), 7, 2)
+    assert [person.name for person in people] == [
+        "nominal-7", "nominal-8", "noisy-9", "noisy-10"]
+    assert people[0].values != people[2].values
+    assert people[2].values == draw_values(9)
+    scenario = load_scenario(task="one_dof", overrides=people[2].overrides())
     assert scenario.operator.variant == "noisy"
-    assert scenario.operator.feedback_delay == people[1].values[
+    assert scenario.operator.feedback_delay == people[2].values[
         "feedback_delay"]
 
 
@@ -123,7 +181,8 @@ def test_training_and_held_out_operators_never_meet():
     assert not set(preset.train_seeds) & set(preset.eval_seeds)
 
 
-def test_the_cost_model_by_hand():
+def test_the_cost_model_by_hand(tmp_path, monkeypatch):
+    monkeypatch.setenv("ROLEDRAKE_CACHE", str(tmp_path))   # no result file
     # CPU = 0.5 + 2 x installations (fixed), 0.5 + 3 x installations (q).
     times = [JobTime("fixed 0.4", "score", n, 99.0, 0.5 + 2 * n)
              for n in (1, 2)] + [JobTime("q_learning", "train", 3, 99.0,
@@ -138,19 +197,20 @@ def test_the_cost_model_by_hand():
     # tiny: fixed 0.4 and 0.8 and the oracle (2 s), q_learning (3 s);
     # 2 held-out operators x 1 seed x 1 installation each; q_learning
     # trains on 1 operator x 1 seed x 2 installations; the oracle's
-    # exhaustive search: 2^3 schedules on 1 seed, then 2 x 2 held-out.
+    # exhaustive search: 2^3 schedules on 1 training unit (the board
+    # scores it on the held-out operators).
     timing = Timing(0.5, {"fixed 0.4": 2.0, "fixed 0.8": 2.0,
                           ORACLE: 2.0, "q_learning": 3.0})
-    assert oracle_installations(preset.oracle) == 8 + 4
-    cpu = (12 * (0.5 + 2.0)                      # the oracle's runs
+    assert oracle_installations(preset.oracle) == 8
+    cpu = (8 * (0.5 + 2.0)                       # the oracle's runs
            + 3 * 2 * (0.5 + 2.0) + 2 * (0.5 + 3.0)   # scoring
            + (0.5 + 2 * 3.0))                    # training
     found = estimate(preset, timing, workers=2)
     assert found.cpu == pytest.approx(cpu)
-    assert found.installations == planned_installations(preset) == 12 + 8 + 2
+    assert found.installations == planned_installations(preset) == 8 + 8 + 2
     # The oracle's search, then the rest on 2 workers (the chain, 6.5 +
     # 3.5 s, is shorter than half the rest).
-    assert found.wall == pytest.approx(12 * 2.5 / 2 + (cpu - 30) / 2)
+    assert found.wall == pytest.approx(8 * 2.5 / 2 + (cpu - 20) / 2)
 
 
 def test_the_coordinate_oracle_is_counted_as_two_passes():
@@ -181,24 +241,31 @@ def test_the_guard_wraps_a_learner_that_still_trains():
     assert scenario.allocator.oscillation_guard.enabled
 
 
-def test_the_tiny_preset_trains_then_scores_every_entry():
+def test_the_tiny_preset_trains_then_scores_every_entry(tmp_path,
+                                                       monkeypatch):
+    monkeypatch.setenv("ROLEDRAKE_CACHE", str(tmp_path))
     preset = BENCH_PRESETS["tiny"]
-    counted = []
+    counted, reused = [], []
+    planned = planned_installations(preset)
     result = run_bench(preset, workers=2, on_done=counted.append)
     runs = result.runs
     names = {"fixed 0.4", "fixed 0.8", "q_learning", ORACLE}
     assert {run.allocator for run in runs} == names
+    assert result.best_fixed in names
     assert len(runs) == len(names) * 2   # 2 held-out operators x 1 seed
     assert {run.seed for run in runs} == set(preset.eval_seeds)
     assert {run.operator.name for run in runs} == {
         f"nominal-{HELD_OUT_DRAW}", f"nominal-{HELD_OUT_DRAW + 1}"}
     assert set(result.oracle_schedule) <= set(preset.oracle.actions)
     # Every run's installations are counted once (the exhaustive oracle's
-    # count is exact, less the held-out runs of an oracle that is the
-    # best fixed role, which run once).
-    repeated = (len(set(result.oracle_schedule)) == 1) * len(
-        preset.oracle.test_seeds)
-    assert sum(counted) == planned_installations(preset) - repeated
+    # count is exact).
+    assert sum(counted) == planned
+    # A second bench reads the oracle's search back.
+    assert planned_installations(preset) == planned - 8
+    again = run_bench(preset, workers=2, on_reused=reused.append)
+    assert len(reused) == 1 and again.oracle.reused
+    assert again.oracle_schedule == result.oracle_schedule
+    assert "oracle" not in {time.phase for time in again.times}
     rows = list(csv.DictReader(io.StringIO(runs_csv(runs))))
     assert len(rows) == len(runs) * preset.eval_episodes
     assert all(float(row["peak_force"]) > 0 for row in rows)

@@ -1,15 +1,20 @@
 """The oracle (room to win) on a tiny budget: it picks the schedule and the
 fixed role with the lowest training OES and scores both on held-out seeds;
-a constant schedule runs as the fixed role; the claims table gets its row."""
+a constant schedule runs as the fixed role; a rerun reads its result file
+instead of running; the claims table gets its row."""
 
+import json
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
 
 from roledrake import experiments as ex
-from roledrake.experiments.oracle import oracle_installations
-from roledrake.stats import mean_ci
+from roledrake.experiments import oracle_cache
+from roledrake.experiments.oracle import (coordinate_on_table,
+                                          installations_left,
+                                          oracle_installations)
+from roledrake.stats import ratio_ci
 from roledrake.sweep import CountingExecutor, pool_size
 
 # 2.5 s: the 1-DOF panel reaches the approach phase, not the opening.
@@ -18,11 +23,12 @@ LIMIT = ["task.time_limit=2.5"]
 COUNTED = []
 
 
-def _oracle(search, counted=None):
+def _oracle(search, counted=None, on_reused=lambda path: None):
     size = ex.OracleSize(search, (0,), (100, 101), actions=(0.2, 0.4))
     with ThreadPoolExecutor(1) as pool:
         return ex.run_oracle("one_dof", size, pool if counted is None else
-                             CountingExecutor(pool, counted.append), LIMIT)
+                             CountingExecutor(pool, counted.append), LIMIT,
+                             on_reused)
 
 
 @pytest.fixture(scope="module")
@@ -47,10 +53,59 @@ def test_exhaustive_oracle_picks_the_lowest_training_oes(exhaustive):
     constants = {role: result.train[(role,) * 3] for role in (0.2, 0.4)}
     assert result.best_fixed == min(constants, key=constants.get)
     assert result.oracle_test.shape == result.fixed_test.shape == (2,)
-    assert result.difference.mean == pytest.approx(
-        np.mean(result.oracle_test - result.fixed_test))
+    # The geometric mean of the paired ratios.
+    assert result.ratio.mean == pytest.approx(np.exp(np.mean(np.log(
+        result.oracle_test / result.fixed_test))))
     row, = ex.oracle_table([result])
-    assert row["held-out seeds"] == 2
+    assert row["held-out units"] == 2
+    assert row["oracle / best fixed"] == result.ratio.text()
+
+
+def test_a_rerun_reads_the_result_file_instead_of_running(exhaustive):
+    counted, reused = [], []
+    again = _oracle("exhaustive", counted, reused.append)
+    assert sum(counted) == 0 and again.reused and again.run_time == 0
+    assert installations_left("one_dof", again.size, LIMIT) == 0
+    assert reused and reused[0].endswith(".json")
+    assert again.train == exhaustive.train
+    assert again.oracle == exhaustive.oracle
+    np.testing.assert_array_equal(again.oracle_test, exhaustive.oracle_test)
+    stored = json.loads(open(reused[0]).read())
+    assert stored["oracle"] == list(exhaustive.oracle)
+
+
+def test_a_changed_scenario_or_code_makes_a_new_key(monkeypatch):
+    size = ex.OracleSize("exhaustive", (0,), (100, 101), actions=(0.2, 0.4))
+    plain = installations_left("one_dof", size, LIMIT)
+    other = installations_left("one_dof", size, ["task.time_limit=2.0"])
+    assert plain == 0 and other == oracle_installations(size)
+    first = oracle_cache.key("search", 1)
+    monkeypatch.setattr(oracle_cache, "code_fingerprint", lambda: "other")
+    assert oracle_cache.key("search", 1) != first
+
+
+def test_the_code_fingerprint_follows_every_source_file(tmp_path):
+    (tmp_path / "systems").mkdir()
+    source = tmp_path / "systems" / "law.py"
+    source.write_text("GAIN = 1\n")
+    (tmp_path / "notes.txt").write_text("not code")
+    before = oracle_cache.tree_digest(tmp_path, "drake 1")
+    (tmp_path / "notes.txt").write_text("still not code")
+    assert oracle_cache.tree_digest(tmp_path, "drake 1") == before
+    assert oracle_cache.tree_digest(tmp_path, "drake 2") != before
+    source.write_text("GAIN = 2\n")
+    assert oracle_cache.tree_digest(tmp_path, "drake 1") != before
+
+
+def test_a_result_file_that_is_not_one_is_ignored(tmp_path, monkeypatch):
+    monkeypatch.setenv("ROLEDRAKE_CACHE", str(tmp_path))
+    size = ex.OracleSize("exhaustive", (0,), (100, 101), actions=(0.2, 0.4))
+    assert installations_left("one_dof", size, LIMIT) == \
+        oracle_installations(size)
+    search = oracle_cache.key("x")
+    oracle_cache.path(search).parent.mkdir(parents=True)
+    oracle_cache.path(search).write_text("{\"train\": [")
+    assert oracle_cache.read(search) is None
 
 
 def test_coordinate_descent_tries_fewer_and_never_worsens(exhaustive):
@@ -62,6 +117,8 @@ def test_coordinate_descent_tries_fewer_and_never_worsens(exhaustive):
     assert descent.best_fixed == exhaustive.best_fixed
     assert descent.train[descent.oracle] <= descent.train[
         (descent.best_fixed,) * 3]
+    # Run on the exhaustive table, the descent finds what it found running.
+    assert coordinate_on_table(exhaustive) == descent.oracle
 
 
 def test_a_constant_schedule_runs_as_the_fixed_role():
@@ -81,7 +138,8 @@ def test_held_out_seeds_must_differ_from_training_seeds():
 def _result(oracle_test, fixed_test):
     size = ex.OracleSize("exhaustive", (0,), (1, 2, 3))
     return ex.OracleResult(
-        task="one_dof", size=size, train={(0.4,) * 3: 1.0}, best_fixed=0.4,
+        task="one_dof", size=size,
+        train={(0.4,) * 3: 1.0, (0.2, 0.4, 0.6): 0.9}, best_fixed=0.4,
         oracle=(0.2, 0.4, 0.6), fixed_test=np.array(fixed_test),
         oracle_test=np.array(oracle_test), compute_time=0.0)
 
@@ -95,4 +153,4 @@ def test_oracle_verdict_follows_the_paired_interval(oracle, verdict):
     result = _result(oracle, [100.0, 100.0, 100.0])
     measured, said = ex.oracle_claim(result)
     assert said == verdict
-    assert mean_ci(np.array(oracle) - 100.0).text(2) in measured
+    assert ratio_ci(oracle, [100.0] * 3).text(2) in measured

@@ -2,14 +2,15 @@
 
 Every allocator meets a population of simulated operators
 (:mod:`roledrake.population`): operators drawn by seed from the literature
-ranges, in every named variant (the strata). Allocators that learn train
-on the *training* operators and seeds, one learned state carried from run
-to run through all of them, and are scored frozen (``learning.mode:
-frozen``) on *held-out* operators and seeds; the others are scored on the
-held-out ones directly. The oracle phase schedule
-(:mod:`roledrake.experiments.oracle`) is chosen on its own training seeds
-and scored like any entry. Results are one row per scored run and episode
-and a leaderboard (:mod:`roledrake.experiments.leaderboard`).
+ranges, in every named variant (the strata), each of its own draw.
+Allocators that learn train on the *training* operators and seeds, one
+learned state carried from run to run through all of them, and are scored
+frozen (``learning.mode: frozen``) on *held-out* operators and seeds; the
+others are scored on the held-out ones directly. The references are
+chosen on training data too: the oracle phase schedule and the best fixed
+role (:mod:`roledrake.experiments.oracle`) on the oracle's training units,
+then scored like any entry. Results are one row per scored run and
+episode and a leaderboard (:mod:`roledrake.experiments.leaderboard`).
 """
 
 from __future__ import annotations
@@ -23,8 +24,10 @@ import numpy as np
 
 from roledrake.config import (AllocatorKind, LearningMode, Scenario,
                               dump_scenario, load_scenario)
-from roledrake.experiments.oracle import (oracle_installations, run_oracle,
-                                          schedule_overrides, schedule_text)
+from roledrake.experiments.oracle import (OracleResult, installations_left,
+                                          run_oracle, schedule_overrides,
+                                          schedule_text)
+from roledrake.experiments.presets import ORACLE as ORACLE_SIZES
 from roledrake.experiments.presets import OracleSearch, OracleSize
 from roledrake.population import Operator, population
 from roledrake.results import RunResult
@@ -53,12 +56,15 @@ class BenchPreset:
         fixed_roles: the fixed roles alpha_1 on the board.
         strata: the named operator variants.
         train_operators, eval_operators: operators drawn per stratum for
-            training and for scoring (never the same draws).
+            training and for scoring, each of its own draw (never the
+            same draws).
         train_seeds, train_episodes: each training operator's seeds and
             installations per seed.
         eval_seeds, eval_episodes: each held-out operator's seeds and
             installations per seed.
-        oracle: how the oracle schedule is searched (nominal operator).
+        oracle: how the oracle schedule and the best fixed role are
+            chosen (on the nominal operator's training seeds; scored on
+            the board, not by the oracle).
         time_limit: overrides task.time_limit (s) when set.
         per_axis: kinds of ``allocators`` that also run with one role
             per task axis (``allocator.per_axis``; docs/allocators.md),
@@ -84,11 +90,10 @@ class BenchPreset:
     guarded: Tuple[str, ...] = ()
 
     def training_population(self) -> List[Operator]:
-        return population(self.strata, range(self.train_operators))
+        return population(self.strata, 0, self.train_operators)
 
     def held_out_population(self) -> List[Operator]:
-        return population(self.strata, range(
-            HELD_OUT_DRAW, HELD_OUT_DRAW + self.eval_operators))
+        return population(self.strata, HELD_OUT_DRAW, self.eval_operators)
 
 
 _ROLES = (0.1, 0.2, 0.4, 0.6, 0.8, 1.0)
@@ -99,16 +104,17 @@ BENCH_PRESETS = {
         fixed_roles=(0.4, 0.8), strata=("nominal",), train_operators=1,
         eval_operators=2, train_seeds=(0,), train_episodes=2,
         eval_seeds=(100,), eval_episodes=1,
-        oracle=OracleSize(OracleSearch.EXHAUSTIVE, (0,), (100, 101),
+        oracle=OracleSize(OracleSearch.EXHAUSTIVE, (0,), (),
                           actions=(0.4, 0.8)),
         time_limit=1.0),
-    # Under 15 minutes on 2 cores (docs/bench.md has the measured time).
+    # 12 independent held-out operators; docs/bench.md has the measured
+    # time, with the oracle's search and with its result file reused.
     "default": BenchPreset(
         task="one_dof", allocators=BUILT_IN, fixed_roles=_ROLES,
         strata=STRATA, train_operators=2, eval_operators=3,
         train_seeds=(0,), train_episodes=3, eval_seeds=(100,),
         eval_episodes=2,
-        oracle=OracleSize(OracleSearch.COORDINATE, (0,), (100, 101)),
+        oracle=dataclasses.replace(ORACLE_SIZES["one_dof"], test_seeds=()),
         guarded=(AllocatorKind.Q_LEARNING.value,)),
     # For a Dask cluster (docs/bench.md: its estimated cost).
     "full": BenchPreset(
@@ -116,8 +122,8 @@ BENCH_PRESETS = {
         strata=STRATA, train_operators=5, eval_operators=25,
         train_seeds=(0, 1), train_episodes=3, eval_seeds=(100, 101),
         eval_episodes=3,
-        oracle=OracleSize(OracleSearch.EXHAUSTIVE, (0, 1, 2),
-                          tuple(range(100, 110))),
+        oracle=OracleSize(OracleSearch.EXHAUSTIVE, (0, 1, 2, 3, 4), (),
+                          episodes=2),
         guarded=(AllocatorKind.Q_LEARNING.value,)),
     # The arm, where the adaptive allocators also run one role per axis
     # (transport and insertion directions); no learner, so no training.
@@ -127,7 +133,7 @@ BENCH_PRESETS = {
         fixed_roles=(0.2, 0.4, 0.6, 1.0), strata=("nominal", "aggressive"),
         train_operators=0, eval_operators=2, train_seeds=(), train_episodes=1,
         eval_seeds=(100,), eval_episodes=1,
-        oracle=OracleSize(OracleSearch.COORDINATE, (0,), (100, 101)),
+        oracle=dataclasses.replace(ORACLE_SIZES["arm"], test_seeds=()),
         per_axis=(AllocatorKind.FORCE_ADAPTATION.value,
                   AllocatorKind.VARIABLE_DAMPING.value)),
 }
@@ -143,12 +149,22 @@ class Entry:
     learns: bool
 
 
+def fixed_name(role: float) -> str:
+    """The board name of the fixed role ``role``."""
+    return f"fixed {role:g}"
+
+
+def fixed_entry(role: float) -> Entry:
+    """The fixed role ``role`` as an entry."""
+    return Entry((f"learning.mode={LearningMode.FIXED}",
+                  f"learning.fixed_role={role!r}"), False)
+
+
 def entries(preset: BenchPreset) -> Dict[str, Entry]:
-    """The allocators of ``preset`` by board name (the oracle is added
-    once it is chosen)."""
-    found = {f"fixed {role:g}": Entry((f"learning.mode={LearningMode.FIXED}",
-                                       f"learning.fixed_role={role!r}"),
-                                      False)
+    """The allocators of ``preset`` by board name (the oracle, and the
+    best fixed role if it is not one of ``fixed_roles``, are added once
+    they are chosen)."""
+    found = {fixed_name(role): fixed_entry(role)
              for role in preset.fixed_roles}
     for kind in preset.allocators:
         learns = (kind not in AllocatorKind.values()
@@ -193,11 +209,21 @@ class JobTime:
 @dataclasses.dataclass
 class BenchResult:
     """What :func:`run_bench` returns: the scored runs, the oracle's
-    schedule and every run's time."""
+    search (its schedule and the best fixed role, chosen on its training
+    units) and every run's time."""
 
     runs: List[BenchRun]
-    oracle_schedule: Tuple[float, ...]
+    oracle: OracleResult
     times: List[JobTime]
+
+    @property
+    def oracle_schedule(self) -> Tuple[float, ...]:
+        return self.oracle.oracle
+
+    @property
+    def best_fixed(self) -> str:
+        """The board name of the best fixed role."""
+        return fixed_name(self.oracle.best_fixed)
 
 
 @dataclasses.dataclass
@@ -287,14 +313,17 @@ def scoring_installations(preset: BenchPreset) -> int:
             * preset.eval_episodes)
 
 
-def planned_installations(preset: BenchPreset) -> int:
+def planned_installations(preset: BenchPreset,
+                          base: Sequence[str] = ()) -> int:
     """Installations of :func:`run_bench` (the oracle's search as
-    :func:`oracle_installations` counts it)."""
+    :func:`installations_left` counts it: none when its result file is
+    kept; the best fixed role counted among ``fixed_roles``)."""
     board = entries(preset)
     learners = sum(entry.learns for entry in board.values())
     return (learners * training_installations(preset)
             + (len(board) + 1) * scoring_installations(preset)
-            + oracle_installations(preset.oracle))
+            + installations_left(preset.task, preset.oracle,
+                                 common_overrides(preset, base)))
 
 
 def common_overrides(preset: BenchPreset, base: Sequence[str]) -> List[str]:
@@ -321,7 +350,8 @@ def check_entries(preset: BenchPreset, base: Sequence[str] = ()) -> None:
 
 def run_bench(preset: BenchPreset, base: Sequence[str] = (),
               executor: Optional[Executor] = None, workers: int = 2,
-              on_done: Optional[Callable[[int], None]] = None
+              on_done: Optional[Callable[[int], None]] = None,
+              on_reused: Callable[[str], None] = lambda path: None
               ) -> BenchResult:
     """Chooses the oracle, trains the learners and scores every entry of
     ``preset`` on every held-out operator and seed.
@@ -335,10 +365,13 @@ def run_bench(preset: BenchPreset, base: Sequence[str] = (),
             process pool of ``workers`` when None.
         on_done: called with the number of installations of each run as
             it finishes.
+        on_reused: called with the path of the oracle's result file when
+            its search is read back instead of run.
     """
     if executor is None:
         with worker_pool(workers) as pool:
-            return run_bench(preset, base, pool, workers, on_done)
+            return run_bench(preset, base, pool, workers, on_done,
+                             on_reused)
     if on_done is not None:
         executor = CountingExecutor(executor, on_done)
     common = common_overrides(preset, base)
@@ -350,15 +383,19 @@ def run_bench(preset: BenchPreset, base: Sequence[str] = (),
             *common, *entry.overrides, *operator.overrides(), *mode,
             f"seed={seed}", f"episodes={episodes}"])
 
-    oracle = run_oracle(preset.task, preset.oracle, executor, common)
+    oracle = run_oracle(preset.task, preset.oracle, executor, common,
+                        on_reused)
     board = entries(preset)
+    board.setdefault(fixed_name(oracle.best_fixed),
+                     fixed_entry(oracle.best_fixed))
     board[ORACLE] = Entry(schedule_overrides(oracle.oracle), False)
     # Training: one chain per learner through every training operator and
     # seed, seed by seed, the strata interleaved.
-    links = [(operator, seed) for seed in preset.train_seeds
-             for draw in range(preset.train_operators)
-             for operator in preset.training_population()
-             if operator.draw == draw]
+    training = preset.training_population()
+    links = [(training[stratum * preset.train_operators + index], seed)
+             for seed in preset.train_seeds
+             for index in range(preset.train_operators)
+             for stratum in range(len(preset.strata))]
     jobs: Dict[tuple, Job] = {}
     for name, entry in board.items():
         if not entry.learns:
@@ -386,11 +423,11 @@ def run_bench(preset: BenchPreset, base: Sequence[str] = (),
     times = [JobTime(key[1], key[0], len(run.episodes),
                      run.result.wall_time, run.cpu_time)
              for key, run in results.items()]
-    searched = len(oracle.train) * len(preset.oracle.train_seeds) + 2 * len(
-        preset.oracle.test_seeds)
-    times.append(JobTime(ORACLE, "oracle", searched
-                         * preset.oracle.episodes, oracle.compute_time))
-    return BenchResult(runs, oracle.oracle, times)
+    if oracle.run_time > 0:
+        size = preset.oracle
+        times.append(JobTime(ORACLE, "oracle", size.episodes * len(
+            oracle.train) * len(size.train_units()), oracle.run_time))
+    return BenchResult(runs, oracle, times)
 
 
 def oracle_label(schedule: Tuple[float, ...]) -> str:

@@ -106,12 +106,13 @@ def bench_command(preset_name: str, allocators: Sequence[str],
             print(f"  calibration wall time "
                   f"{time.perf_counter() - started:.1f} s")
             return 0
-        with Progress(planned_installations(preset), "bench",
+        with Progress(planned_installations(preset, overrides), "bench",
                       unit="installation") as bar:
             result = run_bench(preset, overrides, executor,
-                               on_done=bar.update)
+                               on_done=bar.update, on_reused=lambda path:
+                               print(f"oracle: its search read from {path}"))
     wall = time.perf_counter() - started
-    board = leaderboard(result.runs)
+    board = leaderboard(result.runs, result.best_fixed)
     label = oracle_label(result.oracle_schedule)
     table = leaderboard_markdown(board, label)
     print(table, end="")

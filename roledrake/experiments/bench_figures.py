@@ -1,5 +1,6 @@
 """One figure per leaderboard column (docs/bench.md): each allocator's
-mean with its 95 % CI, over its units' values coloured by stratum."""
+mean (geometric for the ratios, on a log axis) with its 95 % CI, over its
+units' values coloured by stratum."""
 
 from __future__ import annotations
 
@@ -24,8 +25,8 @@ def _unit_values(runs: Sequence[BenchRun], board: Leaderboard,
     """allocator -> stratum -> the units' values of ``quantity``."""
     name = "oes" if quantity in dict(RATIOS) else quantity
     means = unit_means(runs, name)
-    reference = {"ratio_to_best_fixed": board.best_fixed,
-                 "ratio_to_oracle": ORACLE}.get(quantity)
+    reference = (board.reference(quantity) if quantity in dict(RATIOS)
+                 else None)
     strata = {run.operator.name: run.operator.stratum for run in runs}
     values: Dict[str, Dict[str, List[float]]] = {}
     for allocator, units in means.items():
@@ -68,7 +69,9 @@ def plot_column(runs: Sequence[BenchRun], board: Leaderboard,
     finite = np.array([v for by_stratum in values.values()
                        for points in by_stratum.values() for v in points
                        if np.isfinite(v) and v > 0])
-    if finite.size and finite.max() > 30 * finite.min():
+    # Ratios on a log scale (their intervals are symmetric there).
+    if quantity in dict(RATIOS) or (finite.size
+                                    and finite.max() > 30 * finite.min()):
         ax.set_xscale("log")
     ax.set_yticks(rows, [oracle_label if name == ORACLE else name
                          for name in order])

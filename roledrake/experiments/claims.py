@@ -19,8 +19,9 @@ from roledrake.experiments.analysis import (curves, episode_values,
 from roledrake.experiments.oracle import OracleResult, schedule_text
 from roledrake.experiments.plan import Cell, RunSpec, Study
 from roledrake.experiments.presets import FIXED_ROLES, TASK_NAMES
-from roledrake.stats import (Estimate, mean_ci, paired_difference, pearson,
-                             plateau_test, run_slopes, slope_ci)
+from roledrake.stats import (Estimate, bootstrap_ci, mean_ci,
+                             paired_difference, pearson, plateau_test,
+                             ratio_ci, run_slopes, slope_ci)
 from roledrake.task import APPROACH_DISTANCE, START_PHASE
 
 # Claim 1 levels off when the slope's CI lies within +-2 % per episode.
@@ -130,8 +131,9 @@ def verdict_rules(episodes: int, initial_role: float,
            "|f_h|(low) > 0, |f_h|(high) - |f_h|(low) > 0 and the per-run "
            "correlation of the mean alpha_1(t) and |f_h|(t) > 0",
         5: "for each fixed role in {" + ", ".join(
-            f"{r:g}" for r in FIXED_ROLES) + "}: the paired OES(fixed) - "
-           "OES(learned, greedy on the final Q-table) > 0",
+            f"{r:g}" for r in FIXED_ROLES) + "}: the paired ratio "
+           "OES(fixed) / OES(learned, greedy on the final Q-table) > 1 "
+           "(geometric mean, t interval of the log ratios)",
         6: f"installations {window_text(last)} of each w1's run: the OLS "
            "slopes over runs of THF(w1) < 0 and TJerk(w1) > 0; best at "
            "0.5: every other w1's paired equal-weight OES - OES(w1 = 0.5) "
@@ -143,8 +145,9 @@ def verdict_rules(episodes: int, initial_role: float,
                   "best fixed role and the best schedule of one alpha_1 "
                   "per phase are chosen by mean OES on training seeds and "
                   "scored on held-out seeds. room to win = 95 % CI of the "
-                  "paired OES(oracle) - OES(best fixed) < 0; no room shown "
-                  "= the CI contains 0; oracle worse = the CI > 0",
+                  "paired OES(oracle) / OES(best fixed) (geometric mean, t "
+                  "interval of the log ratios) < 1; no room shown = the CI "
+                  "contains 1; oracle worse = the CI > 1",
     }
 
 
@@ -157,8 +160,8 @@ def claim_1(study: Study, specs: Sequence[RunSpec]) -> Tuple[str, str, dict]:
     relative = mean_ci(1 - window_mean(values, last)
                        / window_mean(values, first))
     plateau = plateau_test(values, plateau_window, PLATEAU_TOLERANCE)
-    measured = (f"OES first {mean_ci(window_mean(values, first)).text()} "
-                f"→ last {mean_ci(window_mean(values, last)).text()}; "
+    measured = (f"OES first {bootstrap_ci(window_mean(values, first)).text()} "
+                f"→ last {bootstrap_ci(window_mean(values, last)).text()}; "
                 f"drop {relative.text(2)} of first; slope "
                 f"{plateau_window.start}-{plateau_window.stop - 1} "
                 f"{plateau.slope.text(2)} of mean per episode")
@@ -174,8 +177,8 @@ def claim_2(study: Study, specs: Sequence[RunSpec]) -> Tuple[str, str, dict]:
     episodes = range(1, values.shape[1] + 1)
     trend = mean_ci(run_slopes(values, episodes))
     first, last, _ = windows(values.shape[1])
-    measured = (f"time first {mean_ci(window_mean(values, first)).text()} s"
-                f" → last {mean_ci(window_mean(values, last)).text()} s; "
+    measured = (f"time first {bootstrap_ci(window_mean(values, first)).text()} s"
+                f" → last {bootstrap_ci(window_mean(values, last)).text()} s; "
                 f"slope {trend.text(2)} s/installation")
     return measured, sign_test(trend, above=False), {"slope": trend}
 
@@ -195,7 +198,7 @@ def claim_3(study: Study, specs: Sequence[RunSpec]) -> Tuple[str, str, dict]:
     drop = paired_difference(phases[:, 0], phases[:, 1])
     rise_again = paired_difference(phases[:, 2], phases[:, 1])
     measured = (f"alpha start/low/high "
-                f"{' / '.join(mean_ci(p).text(2) for p in phases.T)}; "
+                f"{' / '.join(bootstrap_ci(p).text(2) for p in phases.T)}; "
                 f"start − {initial:g}: {rise.text(2)}, start − low: "
                 f"{drop.text(2)}, high − low: {rise_again.text(2)}")
     verdict = combined({"rises at start": sign_test(rise),
@@ -213,7 +216,7 @@ def claim_4(study: Study, specs: Sequence[RunSpec]) -> Tuple[str, str, dict]:
         pearson(mean_series(study[spec], "alpha"),
                 mean_series(study[spec], "f_h")) for spec in specs])
     measured = (f"|f_h| start/low/high (N) "
-                f"{' / '.join(mean_ci(p).text(3) for p in phases.T)}; "
+                f"{' / '.join(bootstrap_ci(p).text(3) for p in phases.T)}; "
                 f"corr(alpha, |f_h|) {correlation.text(2)}")
     verdict = combined({"start > low": sign_test(drop),
                         "high > low": sign_test(rise_again),
@@ -236,18 +239,29 @@ def fixed_vs_learned(study: Study, cells: Sequence[Cell], algorithm: str
 
 def claim_5(study: Study, cells: Sequence[Cell], algorithm: str
             ) -> Tuple[str, str, dict]:
-    """Learned role beats every fixed role (Fig. 12)."""
+    """Learned role beats every fixed role (Fig. 12): per fixed role the
+    paired OES ratio fixed / learned (geometric mean, t interval of the
+    log ratios, as on the bench's board), and the learned policy's ratio
+    to the best fixed role as the task's oracle chose it on training
+    units (in hindsight when the study has no oracle on the task)."""
     learned, fixed = fixed_vs_learned(study, cells, algorithm)
-    differences = {role: paired_difference(values, learned)
-                   for role, values in fixed.items()}
-    best = min(fixed, key=lambda role: np.mean(fixed[role]))
-    ratio = mean_ci(learned / fixed[best])
-    measured = (f"learned {mean_ci(learned).text()}; best fixed "
-                f"alpha_1={best:g}: {mean_ci(fixed[best]).text()}; "
-                f"learned/best {ratio.text(2)}; fixed − learned: " +
-                ", ".join(f"{role:g}: {d.text(2)}"
-                          for role, d in differences.items()))
-    outcomes = {role: sign_test(d) for role, d in differences.items()}
+    ratios = {role: ratio_ci(values, learned)
+              for role, values in fixed.items()}
+    oracle = next((o for o in study.oracles if o.task == cells[0].task),
+                  None)
+    if oracle is not None and oracle.best_fixed in fixed:
+        best, chosen = oracle.best_fixed, "chosen on the oracle's training units"
+    else:
+        best = min(fixed, key=lambda role: np.mean(fixed[role]))
+        chosen = "in hindsight"
+    ratio = ratio_ci(learned, fixed[best])
+    measured = (f"learned {bootstrap_ci(learned).text()}; best fixed "
+                f"alpha_1={best:g} ({chosen}): "
+                f"{bootstrap_ci(fixed[best]).text()}; learned/best "
+                f"{ratio.text(2)}; fixed / learned: " +
+                ", ".join(f"{role:g}: {r.text(2)}"
+                          for role, r in ratios.items()))
+    outcomes = {role: sign_test(r, 1.0) for role, r in ratios.items()}
     verdict = overall(outcomes.values())
     groups = {name: [f"{role:g}" for role, o in outcomes.items() if o == kind]
               for name, kind in (("fixed better", REFUTED),
@@ -302,19 +316,20 @@ def claim_6(study: Study) -> Tuple[str, str, dict]:
 
 
 def oracle_claim(result: OracleResult) -> Tuple[str, str]:
-    """(measured, verdict) of the room-to-win row."""
-    difference = result.difference
+    """(measured, verdict) of the room-to-win row: the held-out paired
+    ratio OES(oracle) / OES(best fixed), as on the bench's board."""
+    ratio = result.ratio
     measured = (f"best fixed alpha_1={result.best_fixed:g}: "
                 f"{result.fixed.text()}; oracle "
                 f"{schedule_text(result.oracle)}: {result.scheduled.text()};"
-                f" oracle − best fixed {difference.text(2)} "
-                f"({result.relative.text(2)} of best fixed); "
-                f"{result.size.search} search over {len(result.train)} "
-                f"schedules on {len(result.size.train_seeds)} training "
-                f"seed(s)")
-    if difference.below(0):
+                f" oracle / best fixed {ratio.text(2)} (training "
+                f"{result.training_room:.2f}); {result.size.search} search "
+                f"over {len(result.train)} schedules on "
+                f"{len(result.size.train_units())} training unit(s) x "
+                f"{result.size.episodes} installation(s)")
+    if ratio.below(1.0):
         verdict = "room to win"
-    elif difference.above(0):
+    elif ratio.above(1.0):
         verdict = "oracle worse on held-out seeds"
     else:
         verdict = "no room shown"
@@ -347,7 +362,8 @@ def claims_table(study: Study) -> List[ClaimRow]:
         measured, verdict = oracle_claim(oracle)
         rows.append(ClaimRow("oracle", "reference", TASK_NAMES[oracle.task],
                              "phase schedule", STATEMENTS["oracle"],
-                             measured, verdict, len(oracle.size.test_seeds)))
+                             measured, verdict,
+                             len(oracle.size.test_units())))
     return rows
 
 

@@ -1,19 +1,22 @@
 """The leaderboard of a bench (docs/bench.md): per allocator, each
-quantity's mean with a 95 % t interval over (held-out operator, seed)
-units, and the paired OES ratios to the best fixed role and to the oracle
-phase schedule; the tidy CSVs; the headline."""
+quantity's mean with a 95 % bootstrap interval over (held-out operator,
+seed) units, and the paired OES ratios, on a log scale, to the best fixed
+role (chosen on training units), to the best fixed role in hindsight and
+to the oracle phase schedule; the tidy CSVs; the headline, its family of
+comparisons Holm-corrected."""
 
 from __future__ import annotations
 
 import csv
 import dataclasses
 import io
+import math
 from typing import Dict, List, Sequence, Tuple
 
 import numpy as np
 
 from roledrake.experiments.bench import ORACLE, BenchRun
-from roledrake.stats import Estimate, mean_ci
+from roledrake.stats import Estimate, bootstrap_ci, holm, ratio_ci
 
 # Columns of the board, from the episodes' figures: (field, label).
 METRICS = (("oes", "OES"), ("thf", "THF (N)"), ("tjerk", "TJerk (m/s^3)"),
@@ -21,7 +24,10 @@ METRICS = (("oes", "OES"), ("thf", "THF (N)"), ("tjerk", "TJerk (m/s^3)"),
            ("oscillation_index", "oscillation index"),
            ("peak_force", "peak force (N)"))
 RATIOS = (("ratio_to_best_fixed", "OES / best fixed"),
+          ("ratio_to_hindsight_fixed", "OES / best fixed in hindsight"),
           ("ratio_to_oracle", "OES / oracle"))
+# Family-wise level of the headline's comparisons.
+ALPHA = 0.05
 Unit = Tuple[str, int]   # (operator name, seed)
 
 
@@ -60,18 +66,33 @@ def unit_means(runs: Sequence[BenchRun], name: str
 
 @dataclasses.dataclass
 class Leaderboard:
-    """Per allocator, each quantity of :data:`METRICS` and
-    :data:`RATIOS` as a mean with its 95 % CI over units.
+    """Per allocator, each quantity of :data:`METRICS` as a mean with its
+    95 % BCa bootstrap CI over units, and each of :data:`RATIOS` as the
+    geometric mean of the paired per-unit OES ratios with the 95 % t
+    interval of their logarithms, back-transformed.
 
     Attributes:
-        best_fixed: the fixed entry of the lowest mean OES.
+        best_fixed: the fixed entry chosen on training units (the
+            reference of ``ratio_to_best_fixed``).
+        hindsight_fixed: the fixed entry of the lowest mean OES on the
+            scored units themselves (``ratio_to_hindsight_fixed``).
         estimates: allocator -> quantity -> estimate.
         strata: allocator -> stratum -> ratio to the best fixed role.
+        holm_p: contender -> Holm-adjusted p value of its ratio to the
+            best fixed role (the family: every contender on the board).
     """
 
     best_fixed: str
+    hindsight_fixed: str
     estimates: Dict[str, Dict[str, Estimate]]
     strata: Dict[str, Dict[str, Estimate]]
+    holm_p: Dict[str, float]
+
+    def reference(self, ratio: str) -> str:
+        """The entry a quantity of :data:`RATIOS` divides by."""
+        return {"ratio_to_best_fixed": self.best_fixed,
+                "ratio_to_hindsight_fixed": self.hindsight_fixed,
+                "ratio_to_oracle": ORACLE}[ratio]
 
     def order(self) -> List[str]:
         """Allocators by mean OES, best first."""
@@ -84,43 +105,59 @@ class Leaderboard:
         return [name for name in self.order()
                 if not name.startswith("fixed ") and name != ORACLE]
 
+    def _significant(self, name: str) -> bool:
+        return bool(self.holm_p.get(name, math.nan) < ALPHA)
+
     def winners(self) -> List[str]:
-        """Contenders whose OES ratio to the best fixed role has a 95 %
-        CI wholly below 1."""
+        """Contenders with a ratio to the best fixed role below 1 that
+        holds at family-wise level 5 % (Holm): their 95 % CI lies wholly
+        below 1, and stays so after the correction."""
         return [name for name in self.contenders()
-                if self.estimates[name]["ratio_to_best_fixed"].below(1.0)]
+                if self.estimates[name]["ratio_to_best_fixed"].mean < 1.0
+                and self._significant(name)]
 
     def losers(self) -> List[str]:
-        """Contenders whose ratio's 95 % CI lies wholly above 1."""
+        """Contenders worse than the best fixed role, likewise."""
         return [name for name in self.contenders()
-                if self.estimates[name]["ratio_to_best_fixed"].above(1.0)]
+                if self.estimates[name]["ratio_to_best_fixed"].mean > 1.0
+                and self._significant(name)]
 
 
-def leaderboard(runs: Sequence[BenchRun]) -> Leaderboard:
-    """The board of ``runs`` (which must hold ``fixed`` entries and the
-    oracle). The best fixed role is chosen on the scored runs themselves:
-    a reference in hindsight, which favours the fixed roles."""
+def leaderboard(runs: Sequence[BenchRun], best_fixed: str) -> Leaderboard:
+    """The board of ``runs`` (which must hold the fixed entry
+    ``best_fixed``, chosen on training units, and the oracle)."""
     per_metric = {name: unit_means(runs, name) for name, _ in METRICS}
     oes = per_metric["oes"]
+    if best_fixed not in oes:
+        raise ValueError(f"best_fixed: {best_fixed!r} is not on the board")
     fixed = [name for name in oes if name.startswith("fixed ")]
-    best = min(fixed, key=lambda name: np.nanmean(list(oes[name].values())))
+    hindsight = min(fixed,
+                    key=lambda name: np.nanmean(list(oes[name].values())))
+    references = {"ratio_to_best_fixed": best_fixed,
+                  "ratio_to_hindsight_fixed": hindsight,
+                  "ratio_to_oracle": ORACLE}
     strata = {run.operator.name: run.operator.stratum for run in runs}
     estimates, by_stratum = {}, {}
     for name in oes:
         units = sorted(oes[name])
-        estimates[name] = {metric: mean_ci([per_metric[metric][name][unit]
-                                            for unit in units])
+        estimates[name] = {metric: bootstrap_ci([per_metric[metric][name][unit]
+                                                 for unit in units])
                            for metric, _ in METRICS}
-        for ratio, reference in (("ratio_to_best_fixed", best),
-                                 ("ratio_to_oracle", ORACLE)):
-            estimates[name][ratio] = mean_ci(
-                [oes[name][unit] / oes[reference][unit] for unit in units])
+        for ratio, reference in references.items():
+            estimates[name][ratio] = ratio_ci(
+                [oes[name][unit] for unit in units],
+                [oes[reference][unit] for unit in units])
         by_stratum[name] = {
-            stratum: mean_ci([oes[name][unit] / oes[best][unit]
-                              for unit in units
-                              if strata[unit[0]] == stratum])
+            stratum: ratio_ci(*zip(*[(oes[name][unit], oes[best_fixed][unit])
+                                     for unit in units
+                                     if strata[unit[0]] == stratum]))
             for stratum in dict.fromkeys(strata.values())}
-    return Leaderboard(best, estimates, by_stratum)
+    board = Leaderboard(best_fixed, hindsight, estimates, by_stratum, {})
+    contenders = board.contenders()
+    adjusted = holm([estimates[name]["ratio_to_best_fixed"].p_value
+                     for name in contenders])
+    board.holm_p.update(zip(contenders, (float(p) for p in adjusted)))
+    return board
 
 
 def leaderboard_csv(board: Leaderboard) -> str:
@@ -137,44 +174,62 @@ def leaderboard_csv(board: Leaderboard) -> str:
     return stream.getvalue()
 
 
+def _p_text(p: float) -> str:
+    return "" if not math.isfinite(p) else (f"{p:.2g}" if p >= 1e-3
+                                            else "<0.001")
+
+
 def headline(board: Leaderboard) -> str:
-    """Does any allocator beat the best fixed role, with a 95 % CI of
-    the paired OES ratio wholly below 1 (ratio - 1 excluding zero)?"""
+    """Does any allocator beat the best fixed role (chosen on training
+    units) on held-out operators, its OES ratio below 1 at family-wise
+    level 5 % over every contender (Holm)? And the room to win: the
+    oracle's ratio."""
     ratio = {name: board.estimates[name]["ratio_to_best_fixed"]
              for name in board.contenders()}
     listed = "; ".join(f"{name} {ratio[name].text()}" for name in ratio)
     winners = board.winners()
+    family = (f"Holm-corrected over the {len(ratio)} allocators at "
+              f"family-wise level 5 %")
     if winners:
         verdict = (f"Yes: {', '.join(winners)} beat"
                    f"{'s' * (len(winners) == 1)} the best fixed role "
-                   f"({board.best_fixed}), the 95 % CI of the OES ratio "
-                   f"wholly below 1.")
+                   f"({board.best_fixed}, chosen on training units) on "
+                   f"held-out operators, the OES ratio below 1 ({family}).")
     else:
         verdict = (f"No: no allocator beats the best fixed role "
-                   f"({board.best_fixed}) with a 95 % CI of the OES ratio "
-                   f"wholly below 1.")
+                   f"({board.best_fixed}, chosen on training units) on "
+                   f"held-out operators with an OES ratio below 1 "
+                   f"({family}).")
     losers = board.losers()
-    worse = (f" Worse than it (CI wholly above 1): {', '.join(losers)}."
-             if losers else "")
+    worse = (f" Worse than it: {', '.join(losers)}." if losers else "")
     oracle = board.estimates[ORACLE]["ratio_to_best_fixed"]
-    return (f"{verdict}{worse} OES / best fixed: {listed}. The oracle "
-            f"schedule (told the phase): {oracle.text()}.")
+    room = ("room to win" if oracle.below(1.0) else
+            "no room shown" if not oracle.above(1.0) else "oracle worse")
+    return (f"{verdict}{worse} OES / best fixed (geometric mean [95 % CI]): "
+            f"{listed}. Room to win: the oracle schedule (told the phase) "
+            f"/ best fixed {oracle.text()} over {oracle.n} held-out units "
+            f"({room}).")
 
 
 def leaderboard_markdown(board: Leaderboard, oracle_label: str) -> str:
     """The board as a markdown table, best mean OES first, the ratio by
     stratum, and the headline."""
-    columns = [("oes", "OES"), *RATIOS, *METRICS[1:]]
-    lines = ["| allocator | " + " | ".join(label for _, label in columns)
-             + " |", "|" + "---|" * (len(columns) + 1)]
+    columns = [("oes", "OES"), RATIOS[0]]
+    after = [*RATIOS[1:], *METRICS[1:]]
+    header = ([label for _, label in columns] + ["Holm p"]
+              + [label for _, label in after])
+    lines = ["| allocator | " + " | ".join(header) + " |",
+             "|" + "---|" * (len(header) + 1)]
     for name in board.order():
         row = board.estimates[name]
         label = oracle_label if name == ORACLE else name
-        lines.append(f"| {label} | " + " | ".join(
-            row[quantity].text() for quantity, _ in columns) + " |")
+        cells = ([row[quantity].text() for quantity, _ in columns]
+                 + [_p_text(board.holm_p.get(name, math.nan))]
+                 + [row[quantity].text() for quantity, _ in after])
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
     strata = list(next(iter(board.strata.values())))
-    lines += ["", "OES / best fixed role by stratum (mean [95 % CI] over "
-              "its units):", "",
+    lines += ["", f"OES / best fixed role ({board.best_fixed}) by stratum "
+              f"(geometric mean [95 % CI] over its units):", "",
               "| allocator | " + " | ".join(strata) + " |",
               "|" + "---|" * (len(strata) + 1)]
     for name in board.order():

@@ -1,23 +1,30 @@
-"""Room to win (issue 10, item 7): the best phase schedule beside the best
-fixed role.
+"""Room to win: the best phase schedule beside the best fixed role.
 
 A schedule holds one alpha_1 per task phase (transport, approach,
 insertion; ``learning.mode: schedule``,
 :mod:`roledrake.systems.phase_schedule`). The oracle is the schedule with
-the lowest mean OES on training seeds; it is scored on held-out seeds beside
-the best fixed role, chosen on the same training seeds (the scenario's
-defaults otherwise: the nominal operator). It is told the
-phase, which no allocator is: it bounds what switching the role by phase
-could gain on this bench, it is not a method.
+the lowest mean OES over its training units (operators x seeds, each with
+``episodes`` installations); the best fixed role is the constant schedule
+of the lowest training OES, chosen on the same units. Both are then scored
+on held-out units. The oracle is told the phase, which no allocator is: it
+bounds what switching the role by phase could gain on this bench, it is
+not a method.
 
 Search: ``exhaustive`` tries every schedule of the actions (6^3 = 216 for
 the paper's); ``coordinate`` starts from the best fixed role and, phase by
 phase, tries every action with the other two phases held, keeping a
 strictly better schedule, until a pass over the three phases changes
-nothing. Every schedule runs as one (a constant one gives the fixed
-role's bits: ``tests/test_phase_schedule.py``), and schedules that hold the
-same role in the starting phase share their runs' beginnings
-(:mod:`roledrake.experiments.branching`): the same bits as a run each.
+nothing (:func:`coordinate_on_table` runs it on an exhaustive search's
+table, to show whether it finds the exhaustive optimum). Every schedule
+runs as one (a constant one gives the fixed role's bits:
+``tests/test_phase_schedule.py``), and schedules that hold the same role in
+the starting phase share their runs' beginnings
+(:mod:`roledrake.experiments.branching`).
+
+A search is kept in a result file (:mod:`roledrake.experiments.oracle_cache`)
+keyed by the hash of its training scenarios and of roledrake's code; a
+search whose key has a file is read back instead of run again, and so are
+its held-out scores.
 """
 
 from __future__ import annotations
@@ -26,20 +33,22 @@ import dataclasses
 import itertools
 import math
 from concurrent.futures import Executor
-from typing import Dict, List, Sequence, Tuple
+from typing import Callable, Dict, List, Sequence, Tuple
 
 import numpy as np
 
 from roledrake.config import (TASK_PHASES, LearningMode, Scenario,
                               dump_scenario, load_scenario)
+from roledrake.experiments import oracle_cache
 from roledrake.experiments.branching import run_schedules, schedule_mode
 from roledrake.experiments.presets import (TASK_NAMES, OracleSearch,
-                                           OracleSize)
-from roledrake.stats import Estimate, mean_ci, paired_difference
+                                           OracleSize, Overrides)
+from roledrake.stats import Estimate, bootstrap_ci, ratio_ci
 from roledrake.sweep import pool_size
 from roledrake.task import TaskGeometry
 
 Schedule = Tuple[float, ...]  # alpha_1 per phase, TASK_PHASES order
+Unit = Tuple[Overrides, int]  # (operator overrides, seed)
 
 
 @dataclasses.dataclass
@@ -49,11 +58,16 @@ class OracleResult:
     Attributes:
         task: "arm" or "one_dof".
         size: how it was searched.
-        train: mean training OES of every schedule tried.
+        train: mean training OES of every schedule tried (over units).
         best_fixed: the fixed role with the lowest training OES.
         oracle: the schedule with the lowest training OES.
-        fixed_test, oracle_test: mean OES per held-out seed.
-        compute_time: summed wall time of its runs in the workers (s).
+        fixed_test, oracle_test: mean OES per held-out unit (empty when
+            the size has no held-out unit).
+        compute_time: summed wall time of its runs in the workers (s), as
+            measured when they ran (also when read back from its file).
+        reused: the search was read from its result file, not run.
+        run_time: summed wall time (s) of the runs this call made (0 when
+            everything was read back).
     """
 
     task: str
@@ -64,27 +78,31 @@ class OracleResult:
     fixed_test: np.ndarray
     oracle_test: np.ndarray
     compute_time: float
+    reused: bool = False
+    run_time: float = 0.0
 
     @property
     def fixed(self) -> Estimate:
-        """Held-out OES of the best fixed role (mean, 95 % CI)."""
-        return mean_ci(self.fixed_test)
+        """Held-out OES of the best fixed role (mean, 95 % BCa CI)."""
+        return bootstrap_ci(self.fixed_test)
 
     @property
     def scheduled(self) -> Estimate:
-        """Held-out OES of the oracle schedule (mean, 95 % CI)."""
-        return mean_ci(self.oracle_test)
+        """Held-out OES of the oracle schedule (mean, 95 % BCa CI)."""
+        return bootstrap_ci(self.oracle_test)
 
     @property
-    def difference(self) -> Estimate:
-        """Paired OES(oracle) - OES(best fixed) over the held-out seeds."""
-        return paired_difference(self.oracle_test, self.fixed_test)
+    def ratio(self) -> Estimate:
+        """Held-out OES(oracle) / OES(best fixed): the geometric mean of
+        the paired ratios over the held-out units, with the 95 % t
+        interval of the log ratios (:func:`roledrake.stats.ratio_ci`)."""
+        return ratio_ci(self.oracle_test, self.fixed_test)
 
     @property
-    def relative(self) -> Estimate:
-        """Paired OES(oracle) / OES(best fixed) - 1 over the held-out
-        seeds."""
-        return mean_ci(self.oracle_test / self.fixed_test - 1.0)
+    def training_room(self) -> float:
+        """Training OES(oracle) / OES(best fixed)."""
+        return (self.train[self.oracle]
+                / self.train[(self.best_fixed,) * len(TASK_PHASES)])
 
 
 def schedule_overrides(schedule: Schedule) -> Tuple[str, ...]:
@@ -102,7 +120,7 @@ def schedule_text(schedule: Schedule) -> str:
 
 
 class _Scores:
-    """Mean OES per seed of schedules on one task, each run once."""
+    """Mean OES per unit of schedules on one task, each run once."""
 
     def __init__(self, task: str, size: OracleSize, extra: Sequence[str],
                  executor: Executor):
@@ -111,53 +129,66 @@ class _Scores:
         geometry = TaskGeometry(load_scenario(task=task,
                                               overrides=self._extra).task)
         self._first = geometry.phase(geometry.start)
-        self._oes: Dict[Tuple[Schedule, int], float] = {}
+        self._oes: Dict[Tuple[Schedule, Unit], float] = {}
         # Mean training OES of every schedule tried, in the order tried.
         self.tried: Dict[Schedule, float] = {}
         self.compute_time = 0.0
 
-    def _scenario(self, schedule: Schedule, seed: int) -> Scenario:
-        return load_scenario(task=self._task, overrides=[
-            f"seed={seed}", f"episodes={self._size.episodes}",
-            "visualization.record=false", *self._extra,
-            *schedule_mode(schedule)])
+    def scenario(self, schedule: Schedule, unit: Unit) -> Scenario:
+        return unit_scenario(self._task, self._size, self._extra, schedule,
+                             unit)
 
-    def per_seed(self, schedules: Sequence[Schedule],
-                 seeds: Sequence[int]) -> Dict[Schedule, np.ndarray]:
-        """OES per seed of each schedule (runs the missing ones at once:
-        per seed and starting role, in as many jobs as the executor has
+    def per_unit(self, schedules: Sequence[Schedule],
+                 units: Sequence[Unit]) -> Dict[Schedule, np.ndarray]:
+        """OES per unit of each schedule (runs the missing ones at once:
+        per unit and starting role, in as many jobs as the executor has
         workers, each sharing its schedules' beginnings)."""
         missing = list(dict.fromkeys(
-            (schedule, seed) for schedule in schedules for seed in seeds
-            if (schedule, seed) not in self._oes))
-        groups: Dict[Tuple[int, float], List[Schedule]] = {}
-        for schedule, seed in missing:
-            groups.setdefault((seed, schedule[self._first]), []).append(
+            (schedule, unit) for schedule in schedules for unit in units
+            if (schedule, unit) not in self._oes))
+        groups: Dict[Tuple[Unit, float], List[Schedule]] = {}
+        for schedule, unit in missing:
+            groups.setdefault((unit, schedule[self._first]), []).append(
                 schedule)
-        jobs = [(seed, chunk) for (seed, _), group in groups.items()
+        jobs = [(unit, chunk) for (unit, _), group in groups.items()
                 for chunk in _chunks(group, math.ceil(
                     pool_size(self._executor) * len(group) / len(missing)))]
         futures = [self._executor.submit(
-            run_schedules, dump_scenario(self._scenario(chunk[0], seed)),
-            chunk) for seed, chunk in jobs]
-        for (seed, chunk), future in zip(jobs, futures):
+            run_schedules, dump_scenario(self.scenario(chunk[0], unit)),
+            chunk) for unit, chunk in jobs]
+        for (unit, chunk), future in zip(jobs, futures):
             runs = future.result()
             self.compute_time += runs.wall_time
             for schedule in chunk:
-                self._oes[schedule, seed] = float(np.mean(
+                self._oes[schedule, unit] = float(np.mean(
                     [episode["oes"] for episode in runs.episodes[schedule]]))
-        return {schedule: np.array([self._oes[schedule, seed]
-                                    for seed in seeds])
+        return {schedule: np.array([self._oes[schedule, unit]
+                                    for unit in units])
                 for schedule in schedules}
 
     def train(self, schedules: Sequence[Schedule]) -> Dict[Schedule, float]:
         """Mean training OES of each schedule (inf if not finite, so a
         failed run is never chosen)."""
         means = {schedule: float(np.mean(values)) for schedule, values in
-                 self.per_seed(schedules, self._size.train_seeds).items()}
+                 self.per_unit(schedules, self._size.train_units()).items()}
         self.tried.update(means)
-        return {schedule: value if math.isfinite(value) else math.inf
-                for schedule, value in means.items()}
+        return _finite(means)
+
+
+class _Table:
+    """The scores of an earlier search, looked up instead of run."""
+
+    def __init__(self, table: Dict[Schedule, float]):
+        self._table = table
+
+    def train(self, schedules: Sequence[Schedule]) -> Dict[Schedule, float]:
+        return _finite({schedule: self._table[schedule]
+                        for schedule in schedules})
+
+
+def _finite(means: Dict[Schedule, float]) -> Dict[Schedule, float]:
+    return {schedule: value if math.isfinite(value) else math.inf
+            for schedule, value in means.items()}
 
 
 def _chunks(items: list, parts: int) -> List[list]:
@@ -169,7 +200,7 @@ def _chunks(items: list, parts: int) -> List[list]:
     return [items[start:end] for start, end in zip(bounds, bounds[1:])]
 
 
-def _coordinate_descent(scores: _Scores, start: Schedule,
+def _coordinate_descent(scores, start: Schedule,
                         actions: Sequence[float]) -> Schedule:
     current = start
     changed = True
@@ -185,64 +216,151 @@ def _coordinate_descent(scores: _Scores, start: Schedule,
     return current
 
 
-def oracle_installations(size: OracleSize) -> int:
-    """Installations of :func:`run_oracle`'s search and held-out scoring:
-    exact for the exhaustive search, but for one run fewer per held-out
-    seed when the oracle is the best fixed role; for coordinate descent,
-    the constant schedules and two passes over the phases (it stops after
-    one pass without change)."""
+def coordinate_on_table(result: OracleResult) -> Schedule:
+    """The schedule coordinate descent finds from the best fixed role when
+    it reads ``result``'s exhaustive training table instead of running:
+    whether the search used on the arm finds the exhaustive optimum."""
+    return _coordinate_descent(
+        _Table(result.train), (result.best_fixed,) * len(TASK_PHASES),
+        result.size.actions)
+
+
+def search_size(size: OracleSize) -> int:
+    """Schedules the search tries at most (coordinate descent: the
+    constants and two passes over the phases; it stops after one pass
+    without change)."""
     actions, phases = len(size.actions), len(TASK_PHASES)
-    schedules = (actions ** phases if size.search == OracleSearch.EXHAUSTIVE
-                 else actions + 2 * phases * (actions - 1))
-    return size.episodes * (schedules * len(size.train_seeds)
-                            + 2 * len(size.test_seeds))
+    if OracleSearch.parse(size.search, "oracle.search") is (
+            OracleSearch.EXHAUSTIVE):
+        return actions ** phases
+    return actions + 2 * phases * (actions - 1)
+
+
+def oracle_installations(size: OracleSize) -> int:
+    """Installations of :func:`run_oracle`'s search and held-out scoring,
+    when nothing is read back: exact for the exhaustive search, but for
+    one run fewer per held-out unit when the oracle is the best fixed
+    role; an upper bound for coordinate descent."""
+    return size.episodes * (search_size(size) * len(size.train_units())
+                            + 2 * len(size.test_units()))
+
+
+def installations_left(task: str, size: OracleSize,
+                       extra: Sequence[str] = ()) -> int:
+    """:func:`oracle_installations` less the parts a result file already
+    holds (for a progress bar's total)."""
+    stored = oracle_cache.read(_search_key(task, size, extra))
+    if stored is None:
+        return oracle_installations(size)
+    held_out = _test_key(task, size, extra) in stored["held_out"]
+    return 0 if held_out else 2 * size.episodes * len(size.test_units())
+
+
+def unit_scenario(task: str, size: OracleSize, extra: Sequence[str],
+                  schedule: Schedule, unit: Unit) -> Scenario:
+    """The scenario of ``schedule`` on ``unit``: its operator and seed,
+    ``size.episodes`` installations, no recording."""
+    operator, seed = unit
+    return load_scenario(task=task, overrides=[
+        f"seed={seed}", f"episodes={size.episodes}",
+        "visualization.record=false", *extra, *operator,
+        *schedule_mode(schedule)])
+
+
+def _unit_scenarios(task: str, size: OracleSize, extra: Sequence[str],
+                    units: Sequence[Unit]) -> List[str]:
+    placeholder = (size.actions[0],) * len(TASK_PHASES)
+    return [dump_scenario(unit_scenario(task, size, extra, placeholder,
+                                        unit)) for unit in units]
+
+
+def _search_key(task: str, size: OracleSize, extra: Sequence[str]) -> str:
+    return oracle_cache.key(
+        "search", task, size.search, list(size.actions),
+        _unit_scenarios(task, size, extra, size.train_units()))
+
+
+def _test_key(task: str, size: OracleSize, extra: Sequence[str]) -> str:
+    return oracle_cache.key(
+        "held-out", _unit_scenarios(task, size, extra, size.test_units()))
 
 
 def run_oracle(task: str, size: OracleSize, executor: Executor,
-               extra: Sequence[str] = ()) -> OracleResult:
+               extra: Sequence[str] = (),
+               on_reused: Callable[[str], None] = lambda path: None
+               ) -> OracleResult:
     """Chooses the best fixed role and the best schedule on the training
-    seeds and scores both on the held-out seeds.
+    units and scores both on the held-out units, reading either part from
+    its result file when one was kept (then calling ``on_reused`` with the
+    file's path) and keeping what it ran.
 
     Args:
         task: "arm" or "one_dof".
-        size: seeds, episodes, actions and search.
-        executor: where the runs go (through ``run_sweep``).
+        size: units, installations, actions and search.
+        executor: where the runs go.
         extra: overrides of every run (e.g. a time limit).
     """
+    search_key = _search_key(task, size, extra)
+    test_key = _test_key(task, size, extra)
+    stored = oracle_cache.read(search_key)
+    reused = stored is not None
     scores = _Scores(task, size, extra, executor)
     actions = tuple(size.actions)
     constants = [(role,) * len(TASK_PHASES) for role in actions]
-    if OracleSearch.parse(size.search, "oracle.search") is (
-            OracleSearch.EXHAUSTIVE):
-        candidates = list(itertools.product(actions,
-                                            repeat=len(TASK_PHASES)))
-        train = scores.train(candidates)
-        fixed = min(constants, key=train.get)
-        oracle = min(candidates, key=train.get)
+    if reused:
+        on_reused(str(oracle_cache.path(search_key)))
+        train = {tuple(schedule): value for schedule, value in
+                 stored["train"]}
+        fixed = tuple(stored["best_fixed"])
+        oracle = tuple(stored["oracle"])
+        search_time = stored["compute_time"]
     else:
-        train = scores.train(constants)
-        fixed = min(constants, key=train.get)
-        oracle = _coordinate_descent(scores, fixed, actions)
-    test = scores.per_seed([fixed, oracle], size.test_seeds)
+        if OracleSearch.parse(size.search, "oracle.search") is (
+                OracleSearch.EXHAUSTIVE):
+            candidates = list(itertools.product(actions,
+                                                repeat=len(TASK_PHASES)))
+            means = scores.train(candidates)
+            fixed = min(constants, key=means.get)
+            oracle = min(candidates, key=means.get)
+        else:
+            means = scores.train(constants)
+            fixed = min(constants, key=means.get)
+            oracle = _coordinate_descent(scores, fixed, actions)
+        train, search_time = scores.tried, scores.compute_time
+        stored = {"task": task, "search": size.search,
+                  "train": [[list(s), v] for s, v in train.items()],
+                  "best_fixed": list(fixed), "oracle": list(oracle),
+                  "compute_time": search_time, "held_out": {}}
+    held_out = stored["held_out"].get(test_key)
+    if held_out is None:
+        searched = scores.compute_time
+        test = scores.per_unit([fixed, oracle], size.test_units())
+        held_out = {"fixed": test[fixed].tolist(),
+                    "oracle": test[oracle].tolist(),
+                    "compute_time": scores.compute_time - searched}
+        stored["held_out"][test_key] = held_out
+        oracle_cache.write(search_key, stored)
     return OracleResult(
-        task=task, size=size, train=scores.tried, best_fixed=fixed[0],
-        oracle=oracle,
-        fixed_test=test[fixed], oracle_test=test[oracle],
-        compute_time=scores.compute_time)
+        task=task, size=size, train=train, best_fixed=fixed[0],
+        oracle=oracle, fixed_test=np.array(held_out["fixed"], dtype=float),
+        oracle_test=np.array(held_out["oracle"], dtype=float),
+        compute_time=search_time + held_out["compute_time"], reused=reused,
+        run_time=scores.compute_time)
 
 
 def oracle_table(results: Sequence[OracleResult]) -> List[Dict[str, str]]:
     """One row per task: the best fixed role and the oracle, each chosen
-    on the training seeds, with their held-out OES (mean [95 % CI])."""
+    on the training units, with their held-out OES (mean [95 % CI]) and
+    the paired ratio (geometric mean [95 % CI])."""
     return [{
         "task": TASK_NAMES[r.task],
-        "search (training seeds)": f"{r.size.search}: {len(r.train)} "
-                                   f"schedules ({len(r.size.train_seeds)})",
-        "held-out seeds": len(r.size.test_seeds),
+        "search (training units)": f"{r.size.search}: {len(r.train)} "
+                                   f"schedules ({len(r.size.train_units())}"
+                                   f" x {r.size.episodes})",
+        "held-out units": len(r.size.test_units()),
         "best fixed alpha_1": f"{r.best_fixed:g}",
         "OES best fixed": r.fixed.text(),
         "oracle (" + ", ".join(TASK_PHASES) + ")": schedule_text(r.oracle),
         "OES oracle": r.scheduled.text(),
-        "oracle − best fixed": r.difference.text(),
-        "oracle / best fixed − 1": r.relative.text(2),
+        "oracle / best fixed": r.ratio.text(),
         "compute (s)": f"{r.compute_time:.0f}"} for r in results]

@@ -24,7 +24,7 @@ from roledrake.config import (TASKS, AllocatorAlgorithm, ConfigError,
                               load_scenario_text)
 from roledrake.experiments.mechanism import (LearningTrace, learning_trace,
                                              switch_counterfactual)
-from roledrake.experiments.oracle import (OracleResult, oracle_installations,
+from roledrake.experiments.oracle import (OracleResult, installations_left,
                                           run_oracle)
 from roledrake.experiments.presets import FIXED_ROLES, SENSITIVITY, Preset
 from roledrake.sweep import CountingExecutor, RunResult, run_sweep
@@ -283,8 +283,10 @@ def mechanism_cost(plan: Plan) -> float:
 def oracle_cost(plan: Plan) -> float:
     """Estimated compute (s) of the plan's oracle searches, each
     installation costed like any run's (their shared beginnings make the
-    exhaustive search cheaper than this)."""
-    return sum(oracle_installations(size) * EPISODE_COST[task]
+    exhaustive search cheaper than this); none for a search whose result
+    file is kept."""
+    return sum(installations_left(task, size, plan.time_limit)
+               * EPISODE_COST[task]
                for task, size in plan.preset.oracle.items())
 
 

@@ -44,17 +44,29 @@ class OracleSearch(Choice):
     COORDINATE = "coordinate"
 
 
+Overrides = Tuple[str, ...]
+# The scenario's own operator (the nominal one unless overridden).
+NOMINAL: Tuple[Overrides, ...] = ((),)
+
+
 @dataclasses.dataclass(frozen=True)
 class OracleSize:
     """Size of the oracle on one task (:mod:`roledrake.experiments.oracle`).
 
+    Its training units are every operator of ``operators`` on every seed
+    of ``train_seeds``, its held-out units every operator of
+    ``test_operators`` on every seed of ``test_seeds`` (none: the bench
+    scores the oracle on its board instead).
+
     Attributes:
         search: an :class:`OracleSearch` value.
         train_seeds: seeds the schedule and the fixed role are chosen on.
-        test_seeds: held-out seeds they are scored on (none a training
-            seed).
-        episodes: installations per seed.
+        test_seeds: held-out seeds they are scored on.
+        episodes: installations per unit (operator and seed).
         actions: the roles a phase may hold (the paper's six).
+        operators: training operators, as scenario overrides each
+            (``Operator.overrides()``; the empty tuple: the scenario's own).
+        test_operators: held-out operators, likewise.
     """
 
     search: str
@@ -62,16 +74,32 @@ class OracleSize:
     test_seeds: Tuple[int, ...]
     episodes: int = 1
     actions: Tuple[float, ...] = tuple(PAPER_ACTIONS)
+    operators: Tuple[Overrides, ...] = NOMINAL
+    test_operators: Tuple[Overrides, ...] = NOMINAL
 
     def __post_init__(self):
         OracleSearch.parse(self.search, "oracle.search")
-        if set(self.train_seeds) & set(self.test_seeds):
+        shared = set(self.operators) & set(self.test_operators)
+        if shared and set(self.train_seeds) & set(self.test_seeds):
             raise ValueError(f"oracle.test_seeds: held-out seeds must not be "
                              f"training seeds (got {self.test_seeds} and "
                              f"{self.train_seeds})")
-        if not self.train_seeds or len(self.test_seeds) < 2:
-            raise ValueError("oracle: needs a training seed and at least two "
-                             "held-out seeds (for a confidence interval)")
+        if not self.train_seeds or not self.operators:
+            raise ValueError("oracle: needs a training seed and a training "
+                             "operator")
+        if len(self.test_units()) == 1:
+            raise ValueError("oracle: needs no held-out unit or at least two "
+                             "(for a confidence interval)")
+
+    def train_units(self) -> Tuple[Tuple[Overrides, int], ...]:
+        """(operator overrides, seed) of every training unit."""
+        return tuple((operator, seed) for operator in self.operators
+                     for seed in self.train_seeds)
+
+    def test_units(self) -> Tuple[Tuple[Overrides, int], ...]:
+        """(operator overrides, seed) of every held-out unit."""
+        return tuple((operator, seed) for operator in self.test_operators
+                     for seed in self.test_seeds)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -114,12 +142,16 @@ class Preset:
 
 # Held-out seeds of the oracle, apart from every training seed.
 _HELD_OUT = tuple(range(100, 108))
-# The oracle of ``scripts/oracle.py``: exhaustive on the 1-DOF model,
-# coordinate descent on the arm, where all 216 schedules on three training
-# seeds (~3 s an installation) would take ~16 min on 2 cores alone.
+# The oracle of ``roledrake oracle``, the default study and (without its
+# held-out seeds, the board scoring it instead) the default bench, which
+# share its result file: exhaustive on the 1-DOF model, coordinate descent
+# on the arm, where all 216 schedules on three training seeds x two
+# installations (~3 s each) would take ~33 min on 2 cores alone.
 ORACLE = {
-    "one_dof": OracleSize(OracleSearch.EXHAUSTIVE, (0, 1, 2), _HELD_OUT),
-    "arm": OracleSize(OracleSearch.COORDINATE, (0, 1, 2), _HELD_OUT),
+    "one_dof": OracleSize(OracleSearch.EXHAUSTIVE, (0, 1, 2), _HELD_OUT,
+                          episodes=2),
+    "arm": OracleSize(OracleSearch.COORDINATE, (0, 1, 2), _HELD_OUT,
+                      episodes=2),
 }
 ALL_VARIANTS = OperatorVariant.values()
 ALL_SENSITIVITY = tuple((name, level) for name in SENSITIVITY
@@ -147,10 +179,7 @@ PRESETS = {
         fuzzy_seeds={"one_dof": (0,)}, w1_task="one_dof",
         w1_values=(0.0, 0.2, 0.5, 0.8, 1.0), w1_seeds=(0,),
         sensitivity=(), sensitivity_task="one_dof", sensitivity_seeds=(),
-        # One training seed keeps the preset near its 15-minute budget.
-        oracle={task: dataclasses.replace(size, train_seeds=(0,),
-                                          test_seeds=_HELD_OUT[:5])
-                for task, size in ORACLE.items()}),
+        oracle=dict(ORACLE)),
     # Paper scale: every variant, every weight, every sensitivity setting.
     "full": Preset(
         name="full", episodes=30, eval_episodes=3,
@@ -161,7 +190,7 @@ PRESETS = {
         sensitivity=ALL_SENSITIVITY, sensitivity_task="one_dof",
         sensitivity_seeds=(0, 1, 2),
         oracle={task: OracleSize(OracleSearch.EXHAUSTIVE, (0, 1, 2, 3, 4),
-                                 tuple(range(100, 110)))
+                                 tuple(range(100, 110)), episodes=2)
                 for task in ("one_dof", "arm")}),
 }
 

@@ -85,6 +85,10 @@ def valid_scenarios(draw):
         setattr(admittance, name, draw(_floats(0.01, 5000.0)))
     admittance.max_speed = draw(_floats(0.01, 100.0))
     admittance.max_saturation_time = draw(_floats(0.01, 600.0))
+    admittance.role_transition = draw(st.sampled_from(
+        ["step", "rate_limit", "first_order"]))
+    admittance.role_rate_limit = draw(_floats(1e-3, 1e6))
+    admittance.role_time_constant = draw(_floats(1e-4, 600.0))
     fuzzy = scenario.fuzzy
     fuzzy.sets_per_signal = draw(st.integers(2, 6))
     for name in ("force_range", "force_rate_range", "position_range",
@@ -135,6 +139,7 @@ _POSITIVE = [
     "operator.alignment_tolerance", "admittance.mass", "admittance.damping",
     "admittance.max_force", "admittance.max_acceleration",
     "admittance.max_speed", "admittance.max_saturation_time",
+    "admittance.role_rate_limit", "admittance.role_time_constant",
     "learning.period", "metrics.force_scale", "metrics.jerk_scale",
     "visualization.frames_per_second", "time_step"]
 _NON_NEGATIVE = [
@@ -144,8 +149,9 @@ _NON_NEGATIVE = [
     "operator.aim_error", "operator.fitts_intercept", "operator.fitts_slope"]
 _FRACTIONS = ["learning.discount", "learning.epsilon"]
 _CHOICES = ["operator.variant", "admittance.role_law",
-            "admittance.literal_robot_force", "learning.update_rule",
-            "learning.exploration", "learning.mode", "metrics.jerk_signal"]
+            "admittance.literal_robot_force", "admittance.role_transition",
+            "learning.update_rule", "learning.exploration", "learning.mode",
+            "metrics.jerk_signal"]
 
 MUTATIONS = {}
 for _name in _POSITIVE:

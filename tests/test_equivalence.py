@@ -84,6 +84,31 @@ def test_optimised_diagram_matches_plain_reference(task, time_limit, rtol):
     assert np.ptp(optimised_logs["alpha"]) > 0
 
 
+@pytest.mark.parametrize("transition", [
+    ["admittance.role_transition=step"],
+    ["admittance.role_transition=rate_limit", "admittance.role_rate_limit=2"],
+    ["admittance.role_transition=first_order",
+     "admittance.role_time_constant=0.1"],
+])
+def test_role_transitions_match_the_reference_on_one_dof(transition):
+    """Each role transition, the learner switching roles, against the
+    plain tick (its transition in numpy)."""
+    scenario = load_scenario(task="one_dof", overrides=[
+        "task.time_limit=1.5", "visualization.record=false", *transition])
+    _, optimised, optimised_logs = _episode(scenario, None)
+    _, reference, reference_logs = _episode(scenario, REFERENCE_SYSTEMS)
+    for name in ("alpha", "f_h", "panel_state", "desired_motion", "jerk"):
+        np.testing.assert_allclose(optimised_logs[name],
+                                   reference_logs[name], rtol=1e-12,
+                                   atol=1e-12 * np.abs(
+                                       reference_logs[name]).max(),
+                                   err_msg=name)
+    for name in ("thf", "tjerk", "oes"):
+        np.testing.assert_allclose(getattr(optimised, name),
+                                   getattr(reference, name), rtol=1e-12)
+    assert np.ptp(optimised_logs["alpha"]) > 0
+
+
 @pytest.mark.parametrize("operator", [
     ["operator.noise_model=white_per_tick",
      "operator.impedance_adaptation=false"],

@@ -79,6 +79,8 @@ RANGES = {
     "admittance.max_acceleration": Range(0, 1e4, "m/s^2"),
     "admittance.max_speed": Range(0, 100.0, "m/s"),
     "admittance.max_saturation_time": Range(0, MAX_TIME_LIMIT, "s"),
+    "admittance.role_rate_limit": Range(0, 1e6, "1/s"),
+    "admittance.role_time_constant": Range(0, MAX_TIME_LIMIT, "s"),
     "learning.learning_rate": Range(0, 1.0),
     "learning.discount": Range(0, 1.0, closed=True),
     "learning.period": Range(0, MAX_TIME_LIMIT, "s"),

@@ -46,6 +46,19 @@ class LiteralRobotForce(Choice):
     MEASURED_HUMAN_FORCE = "measured_human_force"
 
 
+class RoleTransition(Choice):
+    """``admittance.role_transition``: how the admittance law moves from
+    one alpha_1 to the next (``docs/allocators.md``, "Role transitions")."""
+
+    # alpha_1 as the allocator gives it (the paper's literal reading).
+    STEP = "step"
+    # alpha_1 moves towards the allocator's at most ``role_rate_limit``
+    # per second.
+    RATE_LIMIT = "rate_limit"
+    # A first-order low-pass of time constant ``role_time_constant``.
+    FIRST_ORDER = "first_order"
+
+
 @dataclasses.dataclass
 class AdmittanceConfig:
     """Admittance law of Eq. 7 (see ``docs/readings.md``, decision 1)."""
@@ -67,6 +80,14 @@ class AdmittanceConfig:
     # have bound this long (s) net: the count rises 1 s per second while a
     # limit binds and falls 1 s per second while none does.
     max_saturation_time: float = 0.5
+    # How the alpha_1 the law divides by follows the allocator's: ``step``
+    # (as given), ``rate_limit`` (at most role_rate_limit, 1/s) or
+    # ``first_order`` (time constant role_time_constant, s). Either starts
+    # each episode at the allocator's first alpha_1, so a fixed role is
+    # unaffected.
+    role_transition: str = RoleTransition.STEP.value
+    role_rate_limit: float = 2.0  # 1/s
+    role_time_constant: float = 0.1  # s
 
 
 class SensorModel(Choice):

@@ -23,6 +23,7 @@ from roledrake.config.schema import (ARM_MODEL_URL, FACTORY_PATTERN,
                                      MetricForm, MetricsConfig, NoiseModel,
                                      OneDofTaskConfig, OperatorConfig,
                                      OperatorVariant, PositionFeature, RoleLaw,
+                                     RoleTransition,
                                      Scenario, SensingConfig, SensorModel,
                                      TaskConfig, UpdateRule, allocator_kind)
 
@@ -221,6 +222,9 @@ def _validate_admittance(scenario: Scenario) -> None:
     _choice(admittance.role_law, RoleLaw.values(), "admittance.role_law")
     _choice(admittance.literal_robot_force, LiteralRobotForce.values(),
             "admittance.literal_robot_force")
+    # role_rate_limit and role_time_constant are in RANGES.
+    _choice(admittance.role_transition, RoleTransition.values(),
+            "admittance.role_transition")
     # The force sensor reads the hand's inertia too (f = f_muscle - m_h a);
     # the admittance feeds that back as a = f / (alpha_1 M_d) one tick
     # later, which oscillates and grows at the tick rate unless

@@ -12,6 +12,15 @@ docs/allocators.md): then axis i is driven by f_h[i] / alpha_1[i].
 The "literal" reading is Eq. 7 as printed: the right-hand side is
 f_h + (1 - alpha_1) f_r with f_r from the ``f_r`` input port.
 
+Role transitions (``admittance.role_transition``, docs/allocators.md): the
+alpha_1 the law uses, and the safety check sees, is the allocator's as
+given (``step``, the paper's reading), or follows it at a limited rate
+(``rate_limit``) or through a first-order low-pass (``first_order``); both
+start every episode at the allocator's first alpha_1, so a constant role
+is unchanged bit for bit, and pass an unsafe alpha_1 (outside [0.1, 1], or
+NaN) as given, so the controller stops at that tick as under ``step``. The
+``role`` output is the alpha_1 in effect.
+
 Each axis is integrated exactly for an input held over the tick (zero-order
 hold), so the step response matches the continuous closed form at the ticks.
 
@@ -27,7 +36,8 @@ watch finds within a learning period.
 Everything per tick is Drake C++: a ``Multiplexer`` of the inputs, then a
 chain of four ``SymbolicVectorSystem`` stages (``driving_force``,
 ``force_limit``, ``free_step``, ``step``), each reading the whole output
-of the one before; ``step`` holds the state (its discrete update at the
+of the one before; ``driving_force`` holds the role transition's state
+(none for ``step``), ``step`` holds the state (its discrete update at the
 tick is the controller's step) and outputs it with the spring anchor put
 back; ``Demultiplexer``s cut the outputs. The arithmetic is that of
 the plain Python controller (:class:`roledrake.testing.ReferenceAdmittance`)
@@ -49,7 +59,8 @@ from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.systems.primitives import (Demultiplexer, LinearSystem,
                                         Multiplexer, SymbolicVectorSystem)
 
-from roledrake.config import MIN_HUMAN_ROLE, AdmittanceConfig, RoleLaw
+from roledrake.config import (MIN_HUMAN_ROLE, AdmittanceConfig, RoleLaw,
+                              RoleTransition)
 
 # Codes of the stop flag in the state.
 RUNNING, UNSAFE_ALPHA, DIVERGED = 0.0, 1.0, 2.0
@@ -86,14 +97,21 @@ class AdmittanceController(Diagram):
         acceleration: xdd_d (n) m/s^2 of the last tick.
         jerk: (xdd_d[k] - xdd_d[k-1]) / time_step (n) m/s^3.
         robot_force: the force the robot adds, f_r (n) N.
+        role: the alpha_1 in effect (``alpha_size``), after the role
+            transition (``config.role_transition``).
 
     State (of the stage ``step``): [x_d - x_anchor, xd_d, xdd_d, jerk]
     (each n), the net saturated time (s, see
     :class:`roledrake.config.AdmittanceConfig`), and the stop flag, value
-    and time (s) that :meth:`stop_reason` reports.
+    and time (s) that :meth:`stop_reason` reports. Unless
+    ``role_transition`` is ``step``, the stage ``driving_force`` holds the
+    alpha_1 in effect at the last tick and a flag that the episode has
+    started (0 in the default state, so a reset context starts from the
+    first alpha_1 input).
 
     Args:
-        config: M_d (kg), D_d (N s/m), K_d (N/m), the role law, the limits.
+        config: M_d (kg), D_d (N s/m), K_d (N/m), the role law and
+            transition, the limits.
         initial_position: x_d at t = 0 and the spring anchor x_anchor (m).
         time_step: control period (s).
         alpha_size: 1 (one role) or n (one role per axis).
@@ -128,14 +146,15 @@ class AdmittanceController(Diagram):
         motion = outputs.get_output_port(0)
         inputs = add("inputs", Multiplexer([n, m] + [n] * literal + [2 * n]))
         builder.Connect(motion, inputs.get_input_port(2 + literal))
-        force = add("driving_force", _driving_force(n, literal, m))
+        force = add("driving_force",
+                    _driving_force(config, n, literal, m, time_step))
         limit = add("force_limit", _force_limit(config, anchor, m))
         free = add("free_step", _free_step(config, n, time_step, m))
         chain = [inputs, force, limit, free, step]
         for before, after in zip(chain[:-1], chain[1:]):
             builder.Connect(before.get_output_port(), after.get_input_port())
         force_split = add("driving_force_split",
-                          Demultiplexer([n, n, m + 2 * n]))
+                          Demultiplexer([n, n, m, 2 * n]))
         builder.Connect(force.get_output_port(), force_split.get_input_port())
 
         builder.ExportInput(inputs.get_input_port(0), "f_h")
@@ -146,6 +165,7 @@ class AdmittanceController(Diagram):
         builder.ExportOutput(outputs.get_output_port(1), "acceleration")
         builder.ExportOutput(outputs.get_output_port(2), "jerk")
         builder.ExportOutput(force_split.get_output_port(1), "robot_force")
+        builder.ExportOutput(force_split.get_output_port(2), "role")
         builder.BuildInto(self)
         self._step_stage = step
 
@@ -197,20 +217,67 @@ def _roles(m: int, n: int):
     return roles, [roles[0]] * n if m == 1 else roles
 
 
-def _driving_force(n: int, literal: bool, m: int) -> SymbolicVectorSystem:
-    """[f_h, alpha (m), (f_r), x_d, v] -> [u, u - f_h, alpha, x_d, v]: the
-    driving force (N) and the robot's force (N)."""
+def _transition(config: AdmittanceConfig, h: float, roles: list):
+    """The alpha_1 in effect (one per role variable) and the transition's
+    state and update, or (``roles``, [], []) for ``step``.
+
+    State: [alpha_1 in effect at the last tick (m), 1 once the episode has
+    started (else 0, its default)]. The tick's role starts from the last
+    one, or from the input itself at the episode's first tick, so the
+    first alpha_1 (the allocator's initial role) is taken as given and a
+    constant role passes bit for bit:
+
+    * ``rate_limit``: towards the input by at most role_rate_limit h;
+    * ``first_order``: last + (1 - e^(-h / tau)) (input - last), the exact
+      response of tau y' + y = alpha_1 with the input held over the tick.
+
+    An input outside [MIN_HUMAN_ROLE, 1] (or NaN) passes as given, so the
+    stage ``step`` stops the controller at that very tick, as under
+    ``step``: the transition never hides an unsafe allocator.
+    """
+    kind = RoleTransition.parse(config.role_transition,
+                                "admittance.role_transition")
+    if kind is RoleTransition.STEP:
+        return roles, [], []
+    last = list(MakeVectorVariable(len(roles), "alpha_last"))
+    started = Variable("started")
+    start = [if_then_else(started > 0.5, y, alpha)
+             for y, alpha in zip(last, roles)]
+    if kind is RoleTransition.RATE_LIMIT:
+        most = config.role_rate_limit * h
+        effect = [if_then_else(alpha - y > most, y + most, if_then_else(
+            alpha - y < -most, y - most, alpha))
+            for y, alpha in zip(start, roles)]
+    else:
+        gain = -math.expm1(-h / config.role_time_constant)
+        effect = [y + gain * (alpha - y) for y, alpha in zip(start, roles)]
+    effect = [if_then_else(logical_and(alpha >= MIN_HUMAN_ROLE, alpha <= 1.0),
+                           y, alpha) for y, alpha in zip(effect, roles)]
+    return effect, last + [started], effect + [Expression(1.0)]
+
+
+def _driving_force(config: AdmittanceConfig, n: int, literal: bool, m: int,
+                   h: float) -> SymbolicVectorSystem:
+    """[f_h, alpha (m), (f_r), x_d, v] -> [u, u - f_h, alpha in effect,
+    x_d, v]: the driving force (N) and the robot's force (N), with the
+    role transition's state (see :func:`_transition`) unless it is
+    ``step``."""
     f_h = MakeVectorVariable(n, "f_h")
-    roles, alpha = _roles(m, n)
+    roles, _ = _roles(m, n)
+    effect, state, update = _transition(config, h, roles)
+    alpha = [effect[0]] * n if m == 1 else effect
     f_r = MakeVectorVariable(n, "f_r") if literal else None
     if literal:
         u = [f_h[i] + (1.0 - alpha[i]) * f_r[i] for i in range(n)]
     else:
         u = [f_h[i] / alpha[i] for i in range(n)]
     passed = list(MakeVectorVariable(2 * n, "motion"))
-    return SymbolicVectorSystem(
-        input=list(f_h) + roles + (list(f_r) if literal else []) + passed,
-        output=u + [u[i] - f_h[i] for i in range(n)] + roles + passed)
+    inputs = list(f_h) + roles + (list(f_r) if literal else []) + passed
+    outputs = u + [u[i] - f_h[i] for i in range(n)] + effect + passed
+    if not state:
+        return SymbolicVectorSystem(input=inputs, output=outputs)
+    return SymbolicVectorSystem(state=state, input=inputs, dynamics=update,
+                                output=outputs, time_period=h)
 
 
 def _force_limit(config: AdmittanceConfig, anchor: np.ndarray,

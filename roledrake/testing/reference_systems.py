@@ -26,7 +26,7 @@ from pydrake.systems.framework import BasicVector, EventStatus, LeafSystem
 from pydrake.common.value import AbstractValue
 
 from roledrake.config import (MIN_HUMAN_ROLE, AdmittanceConfig, MetricForm,
-                              NoiseModel, RoleLaw)
+                              NoiseModel, RoleLaw, RoleTransition)
 from roledrake.diagram import DiagramSystems
 from roledrake.systems.admittance import zero_order_hold
 from roledrake.systems.human import (MIN_JERK_PEAK_ACCELERATION,
@@ -323,10 +323,13 @@ class ReferenceAdmittance(LeafSystem):
         robot_force: the force the robot adds, f_r (n) N.
 
     State: [x_d, xd_d, xdd_d, jerk] (each n) and the net saturated time
-    (s, see :class:`roledrake.config.AdmittanceConfig`).
+    (s, see :class:`roledrake.config.AdmittanceConfig`); unless
+    ``role_transition`` is ``step``, a second group [alpha_1 in effect at
+    the last tick, 1 once started].
 
     Args:
-        config: M_d (kg), D_d (N s/m), K_d (N/m), the role law, the limits.
+        config: M_d (kg), D_d (N s/m), K_d (N/m), the role law and
+            transition, the limits.
         initial_position: x_d at t = 0 and the spring anchor x_anchor (m).
         time_step: control period (s).
     """
@@ -352,6 +355,10 @@ class ReferenceAdmittance(LeafSystem):
         self._max_acceleration_squared = config.max_acceleration ** 2
         self._max_speed_squared = config.max_speed ** 2
 
+        self._transition = RoleTransition.parse(
+            config.role_transition, "admittance.role_transition")
+        self._most_change = config.role_rate_limit * time_step
+        self._gain = -math.expm1(-time_step / config.role_time_constant)
         self._f_h = self.DeclareVectorInputPort("f_h", n)
         self._alpha = self.DeclareVectorInputPort("alpha", 1)
         self._f_r = (self.DeclareVectorInputPort("f_r", n)
@@ -359,6 +366,9 @@ class ReferenceAdmittance(LeafSystem):
         # State: [x_d, xd_d, xdd_d, jerk] (each n), saturated time.
         self._state = self.DeclareDiscreteState(
             np.concatenate([x0, np.zeros(3 * n + 1)]))
+        # [alpha_1 in effect at the last tick, 1 once started].
+        self._role_state = (None if self._transition is RoleTransition.STEP
+                            else self.DeclareDiscreteState(2))
         self.DeclarePeriodicDiscreteUpdateEvent(time_step, 0.0, self._update)
         ticket = {self.discrete_state_ticket(self._state)}
         self.DeclareVectorOutputPort(
@@ -387,8 +397,25 @@ class ReferenceAdmittance(LeafSystem):
         return self.driving_force(f_h, alpha, f_r) - f_h
 
     def _inputs(self, context):
+        """(f_h, the alpha_1 in effect, f_r)."""
         f_r = self._f_r.Eval(context) if self._f_r is not None else None
-        return self._f_h.Eval(context), self._alpha.Eval(context)[0], f_r
+        return self._f_h.Eval(context), self._role(context), f_r
+
+    def _role(self, context) -> float:
+        """The alpha_1 in effect: the input after the role transition."""
+        alpha = self._alpha.Eval(context)[0]
+        if self._role_state is None or not MIN_HUMAN_ROLE <= alpha <= 1.0:
+            return alpha  # also NaN: an unsafe role passes as given
+        last, started = context.get_discrete_state(
+            self._role_state).get_value()
+        last = last if started > 0.5 else alpha
+        if self._transition is RoleTransition.RATE_LIMIT:
+            if alpha - last > self._most_change:
+                return last + self._most_change
+            if alpha - last < -self._most_change:
+                return last - self._most_change
+            return alpha
+        return last + self._gain * (alpha - last)
 
     def _update(self, context, discrete_state):
         n, h = self._n, self._h
@@ -422,6 +449,8 @@ class ReferenceAdmittance(LeafSystem):
             saturation = [max(saturation[0] + (h if saturated else -h), 0.0)]
         discrete_state.set_value(self._state, np.concatenate(
             [self._anchor + offset_next, v_next, a, jerk, saturation]))
+        if self._role_state is not None:
+            discrete_state.set_value(self._role_state, [alpha, 1.0])
         if saturation[0] > self._max_saturation:
             return EventStatus.ReachedTermination(
                 self, f"diverged: admittance at its limits for "

@@ -18,7 +18,7 @@ the last five learning installations, and fixed 0.2's OES.
 
 Run: python scripts/role_transition.py [--seeds 0 1 2] [--train 30]
                                        [--eval 3]
-About 16 min on a busy 2-core machine with the defaults.
+About 11 min on a 2-core machine with the defaults.
 """
 
 import argparse

@@ -94,6 +94,9 @@ class AllocatorKind(Choice):
     # One role per task phase, told the phase (learning.schedule): the
     # reference of the oracle, not a method.
     SCHEDULE = "schedule"
+    # roledrake's zone bandit: one role per fuzzy position zone, learned
+    # from the cost accrued in the zone (zone_bandit.*).
+    ZONE_BANDIT = "zone_bandit"
 
 
 # The built-in kinds that give one role per axis with allocator.per_axis.
@@ -213,3 +216,15 @@ class RoleLearnerConfig:
     learning_rate: float = 0.2
     initial_value: float = 0.0
     keep_prior: float = 0.5
+
+
+@dataclasses.dataclass
+class ZoneBanditConfig:
+    """roledrake's zone bandit (docs/allocators.md): one role per zone of
+    the position feature (its ``fuzzy.sets_per_signal`` sets), chosen by
+    the mean cost (OES) the role accrued in that zone in earlier
+    installations. While learning, every role is first tried ``tries``
+    times in every zone. ``learning.actions``, ``initial_role`` (the role
+    of a zone nothing was tried in), ``period`` and ``mode`` apply."""
+
+    tries: int = 2

@@ -20,7 +20,7 @@ from roledrake.config.allocator_schema import (  # noqa: F401 (re-exported)
     FACTORY_PATTERN, AllocatorAlgorithm, AllocatorConfig, AllocatorKind,
     Exploration, ForceAdaptationConfig, LearningConfig, LearningMode,
     OscillationGuardConfig, RoleLearnerConfig, UpdateRule,
-    VariableDampingConfig)
+    VariableDampingConfig, ZoneBanditConfig)
 from roledrake.config.base import (  # noqa: F401 (re-exported)
     ARM_MODEL_URL, MIN_HUMAN_ROLE, PAPER_ACTIONS, Choice, ConfigError, _list)
 from roledrake.config.operator_schema import (  # noqa: F401 (re-exported)
@@ -262,6 +262,8 @@ class Scenario:
         default_factory=ForceAdaptationConfig)
     role_learner: RoleLearnerConfig = dataclasses.field(
         default_factory=RoleLearnerConfig)
+    zone_bandit: ZoneBanditConfig = dataclasses.field(
+        default_factory=ZoneBanditConfig)
     allocator: AllocatorConfig = dataclasses.field(
         default_factory=AllocatorConfig)
     visualization: VisualizationConfig = dataclasses.field(

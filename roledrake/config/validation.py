@@ -337,6 +337,7 @@ def _validate_allocator(scenario: Scenario) -> None:
                  f"must be below the Nyquist frequency {nyquist:g} Hz of "
                  f"time_step {scenario.time_step} s (got {cutoff})")
     _role(guard.raised_role, "allocator.oscillation_guard.raised_role")
+    _integer(scenario.zone_bandit.tries, "zone_bandit.tries", 1)
     learner = scenario.role_learner
     _integer(learner.sets_per_signal, "role_learner.sets_per_signal", 2)
     _require(learner.sets_per_signal <= MAX_SETS_PER_SIGNAL,

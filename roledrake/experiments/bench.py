@@ -35,11 +35,11 @@ from roledrake.sweep import CountingExecutor, run_scenario, worker_pool
 
 # Built-in allocators that learn (trained, then scored frozen).
 LEARNERS = (AllocatorKind.Q_LEARNING, AllocatorKind.FUZZY_Q,
-            AllocatorKind.ROLE_LEARNER)
+            AllocatorKind.ROLE_LEARNER, AllocatorKind.ZONE_BANDIT)
 BUILT_IN = tuple(kind.value for kind in (
     AllocatorKind.Q_LEARNING, AllocatorKind.FUZZY_Q,
-    AllocatorKind.ROLE_LEARNER, AllocatorKind.VARIABLE_DAMPING,
-    AllocatorKind.FORCE_ADAPTATION))
+    AllocatorKind.ROLE_LEARNER, AllocatorKind.ZONE_BANDIT,
+    AllocatorKind.VARIABLE_DAMPING, AllocatorKind.FORCE_ADAPTATION))
 STRATA = ("nominal", "hesitant", "aggressive", "noisy")
 # Draws of held-out operators start here; training draws start at 0.
 HELD_OUT_DRAW = 1000

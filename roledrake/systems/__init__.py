@@ -14,6 +14,7 @@ from roledrake.systems.oscillation_guard import OscillationGuard
 from roledrake.systems.phase_schedule import PhaseScheduledRoleAllocator
 from roledrake.systems.role_learner import RoleLearner
 from roledrake.systems.variable_damping import VariableDampingAllocator
+from roledrake.systems.zone_bandit import ZoneBandit
 
 __all__ = [
     "AdmittanceController",
@@ -31,4 +32,5 @@ __all__ = [
     "QLearningRoleAllocator",
     "RoleLearner",
     "VariableDampingAllocator",
+    "ZoneBandit",
 ]

@@ -23,6 +23,7 @@ from roledrake.systems.oscillation_guard import OscillationGuard
 from roledrake.systems.phase_schedule import PhaseScheduledRoleAllocator
 from roledrake.systems.role_learner import RoleLearner
 from roledrake.systems.variable_damping import VariableDampingAllocator
+from roledrake.systems.zone_bandit import ZoneBandit
 from roledrake.task import TaskGeometry
 
 
@@ -58,6 +59,11 @@ def _role_learner(scenario: Scenario) -> System:
                        scenario.fuzzy)
 
 
+def _zone_bandit(scenario: Scenario) -> System:
+    return ZoneBandit(scenario.zone_bandit, scenario.learning,
+                      scenario.fuzzy)
+
+
 def _schedule(scenario: Scenario) -> System:
     return PhaseScheduledRoleAllocator(
         scenario.learning,
@@ -81,6 +87,7 @@ BUILT_IN: Dict[AllocatorKind, Callable[[Scenario], System]] = {
     AllocatorKind.FORCE_ADAPTATION: _force_adaptation,
     AllocatorKind.ROLE_LEARNER: _role_learner,
     AllocatorKind.SCHEDULE: _schedule,
+    AllocatorKind.ZONE_BANDIT: _zone_bandit,
 }
 
 

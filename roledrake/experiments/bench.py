@@ -301,6 +301,17 @@ def run_jobs(executor: Executor, jobs: Dict[tuple, Job]
     return done
 
 
+def training_links(preset: BenchPreset) -> List[Tuple[Operator, int]]:
+    """(operator, seed) of each run of a learner's training chain, in
+    order: every training operator on every training seed, seed by seed,
+    the strata interleaved."""
+    training = preset.training_population()
+    return [(training[stratum * preset.train_operators + index], seed)
+            for seed in preset.train_seeds
+            for index in range(preset.train_operators)
+            for stratum in range(len(preset.strata))]
+
+
 def training_installations(preset: BenchPreset) -> int:
     """Installations of one learner's training."""
     return (len(preset.training_population()) * len(preset.train_seeds)
@@ -389,13 +400,7 @@ def run_bench(preset: BenchPreset, base: Sequence[str] = (),
     board.setdefault(fixed_name(oracle.best_fixed),
                      fixed_entry(oracle.best_fixed))
     board[ORACLE] = Entry(schedule_overrides(oracle.oracle), False)
-    # Training: one chain per learner through every training operator and
-    # seed, seed by seed, the strata interleaved.
-    training = preset.training_population()
-    links = [(training[stratum * preset.train_operators + index], seed)
-             for seed in preset.train_seeds
-             for index in range(preset.train_operators)
-             for stratum in range(len(preset.strata))]
+    links = training_links(preset)
     jobs: Dict[tuple, Job] = {}
     for name, entry in board.items():
         if not entry.learns:

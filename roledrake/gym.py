@@ -8,7 +8,8 @@ as ``roledrake run`` once, with an allocator whose role the agent sets
 period (``learning.period``, 10 ms) at a time:
 
 * action: alpha_1, a ``Box([0.1], [1])`` (``action_space="continuous"``)
-  or an index into ``learning.actions`` (``"discrete"``);
+  or an index into ``learning.actions`` (``"discrete"``); ``step`` refuses
+  with a ValueError any action its space does not contain (docs/rl.md);
 * observation (float32): the features |f_h| (N, >= 0), d|f_h|/dt (N/s),
   the position feature (m, >= 0: the path left to the target, or the
   distance from the start, as ``fuzzy.position_feature`` says), |xdd_d|
@@ -92,12 +93,55 @@ class RoleAllocationEnv(gymnasium.Env):
         self._last_cost = float(self._cost.Eval(self._context)[0])
         return self._observation(), {"episode": self._episode}
 
+    def _role(self, action) -> float:
+        """The role ``action`` asks for, once ``action_space.contains`` it.
+
+        Raises:
+            ValueError: naming the action and the space.
+        """
+        space, value = self.action_space, None
+        if isinstance(space, spaces.Box):
+            # A number array of the space's shape is converted to its
+            # dtype to be checked (float64 0.4 is float32 0.4); a scalar,
+            # a bool, a string, or another shape is not converted.
+            given = np.asarray(action) if not isinstance(
+                action, (str, bytes)) else None
+            if (given is not None and given.dtype.kind in "iuf"
+                    and given.shape == space.shape):
+                value = given.astype(space.dtype)
+        elif (isinstance(action, (int, np.integer)) and not isinstance(
+                action, (bool, np.bool_))) or (
+                isinstance(action, np.ndarray) and action.shape == ()
+                and action.dtype.kind in "iu"):
+            # Any integer type: as the space's integer if it fits.
+            number = int(action)
+            value = np.asarray(number, space.dtype) if (
+                np.iinfo(space.dtype).min <= number
+                <= np.iinfo(space.dtype).max) else None
+        if value is None or not space.contains(value):
+            text = repr(action)
+            text = text if len(text) <= 60 else text[:57] + "..."
+            hint = ("a float array of shape (1,), e.g. np.array([0.4])"
+                    if isinstance(space, spaces.Box) else
+                    f"an integer from 0 to {space.n - 1}")
+            raise ValueError(f"action {text} ({type(action).__name__}) is "
+                             f"not in the action space {space}: give "
+                             f"{hint}")
+        if isinstance(space, spaces.Box):
+            # The agent's own value (a float64 0.6 stays 0.6), within the
+            # space's bounds as float32 rounds them.
+            return float(np.clip(np.asarray(action, float).reshape(-1)[0],
+                                 MIN_HUMAN_ROLE, 1.0))
+        return float(self._roles[int(value)])
+
     def step(self, action):
-        """Holds the role ``action`` for one learning period."""
-        role = (float(np.clip(np.asarray(action).reshape(-1)[0],
-                              MIN_HUMAN_ROLE, 1.0))
-                if isinstance(self.action_space, spaces.Box)
-                else float(self._roles[int(action)]))
+        """Holds the role ``action`` for one learning period.
+
+        Raises:
+            ValueError: ``action`` is not in ``action_space`` (checked with
+                its ``contains``; see :meth:`_role`).
+        """
+        role = self._role(action)
         self.runner.system.allocator.set_role(self._context, role)
         time = self.runner.simulator.get_context().get_time()
         ended = self.runner.advance_to(time + self.scenario.learning.period)

@@ -110,7 +110,50 @@ def test_the_watch_stays_on_the_learning_period_when_stepped():
     runner = env.runner
     watched = record_watch_times(runner)
     for _ in range(20):
-        env.step(1)
+        env.step(np.array([1.0]))
     period = env.scenario.learning.period
     assert watched == pytest.approx([k * period for k in range(21)],
                                     abs=1e-12)
+
+
+# Issue 26: step checks its action against the action space.
+
+@pytest.mark.parametrize("space, action, shown", [
+    ("continuous", np.array(0.4), "array(0.4)"),          # shape ()
+    ("continuous", np.array([0.4, 0.5]), "array([0.4, 0.5])"),  # (2,)
+    ("continuous", np.array([np.nan]), "array([nan])"),
+    ("continuous", np.array([1.5]), "array([1.5])"),       # above 1
+    ("continuous", np.array([0.05]), "array([0.05])"),     # below 0.1
+    ("continuous", "0.4", "'0.4'"),
+    ("continuous", np.array([True]), "array([ True])"),
+    ("discrete", -1, "-1"),
+    ("discrete", 6, "6"),
+    ("discrete", "2", "'2'"),
+    ("discrete", 2.0, "2.0"),
+    ("discrete", True, "True"),
+    ("discrete", np.array([2]), "array([2])"),
+])
+def test_step_refuses_an_action_outside_its_space(space, action, shown):
+    env = RoleAllocationEnv("one_dof", ["task.time_limit=0.05"],
+                            action_space=space)
+    env.reset(seed=0)
+    time = env.runner.simulator.get_context().get_time()
+    with pytest.raises(ValueError, match="is not in the action space") as e:
+        env.step(action)
+    assert str(e.value).startswith(f"action {shown} (")
+    # Refused before anything ran: the episode is where it was.
+    assert env.runner.simulator.get_context().get_time() == time
+
+
+@pytest.mark.parametrize("space, action", [
+    ("continuous", np.array([0.4])), ("continuous", np.array([1.0])),
+    ("continuous", np.array([0.1], dtype=np.float32)),
+    ("continuous", [0.4]), ("discrete", 2), ("discrete", np.int64(5)),
+    ("discrete", np.array(0))])
+def test_step_takes_every_action_in_its_space(space, action):
+    env = RoleAllocationEnv("one_dof", ["task.time_limit=0.05"],
+                            action_space=space)
+    env.reset(seed=0)
+    assert env.action_space.contains(
+        np.asarray(action, dtype=env.action_space.dtype))
+    env.step(action)

@@ -371,13 +371,15 @@ def test_a_full_disk_names_the_file(d, capsys, monkeypatch):
                     "episodes.csv': No space left", before, d)
 
 
-def test_a_comment_only_file_is_an_empty_one(d, capsys):
-    assert main(["config"]) == 0
-    default = capsys.readouterr().out
+def test_a_comment_only_or_empty_file_is_refused(d, capsys):
+    # Issue 26: a config given but holding no settings is most likely a
+    # mistake (the wrong file, /dev/null); "{}" means the defaults.
     (d / "empty.yaml").write_text("")
     for name in ("comment.yaml", "empty.yaml"):
-        assert main(["config", "--config", str(d / name)]) == 0
-        assert capsys.readouterr().out == default
+        before = _snapshot(d)
+        code = main(["config", "--config", str(d / name)])
+        _check_one_line(code, capsys.readouterr(),
+                        f"{name}: has no settings", before, d)
 
 
 @settings(max_examples=150, deadline=None,

@@ -39,9 +39,15 @@ def _override_yaml(key: str, value: str, scenario: Scenario) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _load(data: str, defaults: Scenario, origin: str) -> Scenario:
+def _load(data: str, defaults: Scenario, origin: str,
+          empty_ok: bool = True) -> Scenario:
     if read_document(data, defaults, origin) is None:
-        return copy.deepcopy(defaults)  # an empty file changes nothing
+        if not empty_ok:   # a file given but empty is likely a mistake
+            raise ConfigError(
+                f"{origin}: has no settings (it is empty or holds only "
+                f"comments); leave the file out to use the defaults, or "
+                f"write '{{}}' to mean them")
+        return copy.deepcopy(defaults)  # empty text changes nothing
     try:
         return yaml_load_typed(schema=Scenario, data=data, defaults=defaults)
     except Exception as error:  # yaml_load_typed raises several types.
@@ -101,7 +107,9 @@ def load_scenario(path: Optional[Union[str, Path]] = None,
     """Loads, overrides and validates a scenario.
 
     Args:
-        path: YAML file; keys it omits keep their defaults.
+        path: YAML file; keys it omits keep their defaults. A file with
+            no settings (empty, comments only, ``/dev/null``) is refused;
+            ``{}`` means "the defaults".
         overrides: ``field.sub=value`` strings applied after the file, the
             value parsed as YAML (``learning.actions=[0.2, 0.5, 1.0]``).
         task: start from this task's defaults ("arm" or "one_dof"); a
@@ -114,7 +122,8 @@ def load_scenario(path: Optional[Union[str, Path]] = None,
     scenario = (copy.deepcopy(base) if base is not None
                 else default_scenario(task or "arm"))
     if path is not None:
-        scenario = _load(_read_file(Path(path)), scenario, str(path))
+        scenario = _load(_read_file(Path(path)), scenario, str(path),
+                         empty_ok=False)
     for item in overrides:
         key, sep, value = item.partition("=")
         if not sep:

@@ -14,6 +14,7 @@ from pydrake.systems.framework import System
 
 from roledrake.config import (FEATURE_NAMES, AllocatorKind, ConfigError,
                               Scenario, allocator_kind)
+from roledrake.guard import Terminated
 from roledrake.systems.allocator import QLearningRoleAllocator
 from roledrake.systems.contract import LOOP_SIGNALS
 from roledrake.systems.fixed_role import FixedRole
@@ -84,13 +85,29 @@ BUILT_IN: Dict[AllocatorKind, Callable[[Scenario], System]] = {
 }
 
 
+# What a user's module or factory may raise that is reported as its fault:
+# anything but the signals (Ctrl-C, SIGTERM), which stop the command.
+_SIGNALS = (KeyboardInterrupt, Terminated)
+
+
+def _reason(error: BaseException) -> str:
+    """``error`` in a few words (which sys.exit call, for a SystemExit)."""
+    if isinstance(error, SystemExit):
+        return f"SystemExit: sys.exit({error.code!r}) was called"
+    text = " ".join(str(error).split())
+    text = text if len(text) <= 200 else text[:197] + "..."
+    return f"{type(error).__name__}: {text}" if text else type(error).__name__
+
+
 def _import_factory(kind: str) -> Callable:
     module_name, _, name = kind.partition(":")
     try:
         module = importlib.import_module(module_name)
-    except Exception as error:
+    except _SIGNALS:
+        raise
+    except BaseException as error:   # SystemExit too: one line, exit 2
         raise ConfigError(f"allocator.kind: cannot import {module_name!r} "
-                          f"({type(error).__name__}: {error})") from None
+                          f"({_reason(error)})") from None
     factory = getattr(module, name, None)
     if not callable(factory):
         raise ConfigError(f"allocator.kind: {module_name!r} has no "
@@ -105,7 +122,8 @@ def make_allocator(scenario: Scenario) -> System:
 
     Raises:
         ConfigError: one line naming ``allocator.kind``: the factory
-            cannot be imported, raises, or returns something that is not a
+            cannot be imported, raises (any exception, SystemExit
+            included; Ctrl-C and SIGTERM pass through), or returns something that is not a
             System with an ``alpha`` output (1, or one per task axis) and
             loop-signal inputs.
     """
@@ -116,9 +134,11 @@ def make_allocator(scenario: Scenario) -> System:
         factory = _import_factory(kind)
         try:
             system = factory(scenario.allocator, scenario.time_step)
-        except Exception as error:
+        except _SIGNALS:
+            raise
+        except BaseException as error:
             raise ConfigError(f"allocator.kind: factory {kind!r} raised "
-                              f"{type(error).__name__}: {error}") from None
+                              f"{_reason(error)}") from None
     if not isinstance(system, System):
         raise ConfigError(f"allocator.kind: factory {kind!r} returned "
                           f"{type(system).__name__}, not a Drake System")

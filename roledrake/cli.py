@@ -89,10 +89,12 @@ def build_parser() -> argparse.ArgumentParser:
                     "writes episodes.csv, last_episode.csv, summary.json, "
                     "scenario.yaml, policy.npz, series.csv.gz, "
                     "learning_curve.png, last_episode.png and "
-                    "recording.html to the output folder, removing the "
-                    "files of an earlier run there that it does not "
-                    "write. Ctrl-C keeps the completed episodes' results, "
-                    "marked partial (exit status 2).")
+                    "recording.html to the output folder as one set "
+                    "(replaced whole, or not at all), with manifest.json "
+                    "listing them; of an earlier run's files there it "
+                    "removes only those its manifest lists and this run "
+                    "does not write. Ctrl-C keeps the completed "
+                    "episodes' results, marked partial (exit status 2).")
     _add_scenario_arguments(run)
     run.add_argument("--episodes", type=_integer,
                      help="number of installations (overrides episodes)")
@@ -268,8 +270,8 @@ def _run_claimed(args) -> int:
     from roledrake.plots import plot_episode, plot_learning_curve
     from roledrake.progress import Progress
     from roledrake.provenance import now, provenance
-    from roledrake.results import (clear_stale, run_summary, summary_lines,
-                                   write_results)
+    from roledrake.io import ResultSet
+    from roledrake.results import run_summary, summary_lines, write_results
     from roledrake.runner import EpisodeRunner
     from roledrake.task import TaskGeometry, phase_starts
     from roledrake.visualization import save_recording, start_meshcat
@@ -315,27 +317,34 @@ def _run_claimed(args) -> int:
                       else "interrupted (Ctrl-C)")
     finally:
         bar.close()
-    files = write_results(args.out, scenario, results, runner.q_table,
-                          provenance(started_at, args.argv), partial,
-                          args.series)
-    reference, label = None, ""
-    if args.reference_episodes > 0 and not partial:
-        from roledrake.evaluate import best_fixed_role
-        role, reference = best_fixed_role(scenario, args.reference_episodes)
-        label = (f"best fixed role, alpha_1 = {role:g} "
-                 f"({args.reference_episodes} installations)")
-    files["learning_curve"] = plot_learning_curve(
-        results, args.out / "learning_curve.png", reference, label)
-    files["last_episode_plot"] = plot_episode(
-        results[-1], args.out / "last_episode.png", phase_starts(
-            TaskGeometry(scenario.task), results[-1].series["time"],
-            results[-1].series["position"]))
-    recorded = scenario.visualization.record_episode % total
-    if meshcat is not None and recorded < len(results):
-        files["recording"] = save_recording(
-            meshcat, args.out / "recording.html",
-            runner.system.visualizer.roles.samples)
-    removed = clear_stale(args.out, files.values())
+    # The files go to a staging folder and into args.out as one set
+    # (roledrake.io.ResultSet): an error or a second Ctrl-C while they
+    # are written leaves the folder's previous set as it was.
+    result_set = ResultSet(args.out)
+    with result_set as staging:
+        made = write_results(staging, scenario, results, runner.q_table,
+                             provenance(started_at, args.argv), partial,
+                             args.series)
+        reference, label = None, ""
+        if args.reference_episodes > 0 and not partial:
+            from roledrake.evaluate import best_fixed_role
+            role, reference = best_fixed_role(scenario,
+                                              args.reference_episodes)
+            label = (f"best fixed role, alpha_1 = {role:g} "
+                     f"({args.reference_episodes} installations)")
+        made["learning_curve"] = plot_learning_curve(
+            results, staging / "learning_curve.png", reference, label)
+        made["last_episode_plot"] = plot_episode(
+            results[-1], staging / "last_episode.png", phase_starts(
+                TaskGeometry(scenario.task), results[-1].series["time"],
+                results[-1].series["position"]))
+        recorded = scenario.visualization.record_episode % total
+        if meshcat is not None and recorded < len(results):
+            made["recording"] = save_recording(
+                meshcat, staging / "recording.html",
+                runner.system.visualizer.roles.samples)
+    files = {name: args.out / Path(path).name for name, path in made.items()}
+    removed = result_set.removed
     for line in summary_lines(run_summary(scenario, results, partial)):
         print(line)
     print(f"  wall time {time.perf_counter() - started:.1f} s")
@@ -354,15 +363,16 @@ def _run_claimed(args) -> int:
 
 def _show(args) -> int:
     from roledrake.results import read_summary, summary_lines
-    summary = read_summary(args.run_dir)
+    summary = read_summary(args.run_dir)   # checked: one line if bad
     for line in summary_lines(summary):
         print(line)
     origin = summary.get("provenance") or {}
     if origin:
+        field = lambda key: origin.get(key) or "?"   # noqa: E731
         print(f"  made by: {' '.join(origin['command'])} (roledrake "
-              f"{origin['roledrake']}, drake {origin['drake']}, commit "
-              f"{origin['git_commit']}), {origin['started']} to "
-              f"{origin['ended']} on {origin['cpu_count']} CPUs")
+              f"{field('roledrake')}, drake {field('drake')}, commit "
+              f"{field('git_commit')}), {field('started')} to "
+              f"{field('ended')} on {field('cpu_count')} CPUs")
     return 0
 
 
@@ -370,12 +380,21 @@ def _evaluate(args) -> int:
     if args.episodes < 1 or args.workers < 1:
         raise UsageError("--episodes and --workers must be at least 1")
     from roledrake.evaluate import evaluate, evaluation_csv
-    from roledrake.io import atomic_write_text
+    from roledrake.io import ResultSet, atomic_write_text
     from roledrake.progress import Progress
     from roledrake.results import load
     from roledrake.stats import bootstrap_ci
 
+    # Everything is checked before anything is simulated: the run folder
+    # (every file load reads; a bad one is refused naming it, and nothing
+    # is written) and where the evaluation goes.
+    default_out = args.out is None
+    out = args.run_dir / "evaluation.csv" if default_out else args.out
+    if out.is_dir():
+        raise UsageError(f"--out {str(out)!r} is a folder; give the file "
+                         f"to write, e.g. {str(out / 'evaluation.csv')!r}")
     run = load(args.run_dir)
+    _check_writable(out.parent, "evaluation folder")
     with Progress(len(args.seeds), "evaluate", unit="seed") as bar:
         results = evaluate(run, args.seeds, args.episodes,
                            workers=args.workers,
@@ -389,8 +408,14 @@ def _evaluate(args) -> int:
                            for episode in result.episodes])
     print(f"frozen policy of {args.run_dir} over {len(args.seeds)} seeds x "
           f"{args.episodes} installations: OES {pooled.text()}")
-    out = args.out or args.run_dir / "evaluation.csv"
-    print(f"  evaluation: {atomic_write_text(out, evaluation_csv(results))}")
+    text = evaluation_csv(results)
+    if default_out:
+        # Added to the run folder's set: its manifest lists it.
+        with ResultSet(args.run_dir, add=True) as staging:
+            atomic_write_text(staging / out.name, text)
+    else:
+        atomic_write_text(out, text)
+    print(f"  evaluation: {out}")
     return 0
 
 

@@ -19,11 +19,13 @@ from typing import Callable
 
 EXIT_FAILURE = 2
 _LINE = 300  # characters of a message shown at most
-# What an interrupted command leaves, true of every command (a
-# reproduction or a bench writes its files at the end; a run's checkpoint
-# is written after every episode).
-_KEPT = ("files written before are kept; a run's --checkpoint holds every "
-         "finished episode")
+# What an interrupted command leaves, true of every command: results are
+# replaced only by a complete set (roledrake.io.ResultSet), so the
+# output folder holds the previous set, whole. (`roledrake run` catches
+# the interrupt itself and writes its completed episodes, marked partial;
+# its --checkpoint holds every finished episode.)
+_KEPT = ("the results already in the output folder are kept as they were "
+         "(a command replaces them only with a complete set)")
 
 
 class Terminated(BaseException):

@@ -5,8 +5,9 @@ A run folder holds (see :data:`RUN_FILES`): ``episodes.csv``,
 is missing, with the run's provenance), ``scenario.yaml``, ``policy.npz``
 (the learned Q-table, readable with plain numpy), ``series.csv.gz`` (every
 episode's time series, when written), the figures, ``recording.html`` and
-``evaluation.csv`` (from ``roledrake evaluate``). :func:`load` reads one
-back.
+``evaluation.csv`` (from ``roledrake evaluate``), and ``manifest.json``
+listing them with their sizes and SHA-256 (:class:`roledrake.io.ResultSet`).
+:func:`load` reads one back, checking every file it reads.
 """
 
 from __future__ import annotations
@@ -18,13 +19,16 @@ import io
 import json
 import math
 import typing
+import zipfile
+import zlib
 from pathlib import Path
-from typing import Dict, Iterable, List, Optional, Sequence
+from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
 from roledrake.config import Scenario, dump_scenario, load_scenario
-from roledrake.io import atomic_write_bytes, atomic_write_text
+from roledrake.io import (MANIFEST, ResultFileError, atomic_write_bytes,
+                          atomic_write_text, check_listed, read_manifest)
 
 
 @dataclasses.dataclass
@@ -171,8 +175,9 @@ def series_csv(result: EpisodeResult) -> str:
     return stream.getvalue()
 
 
-# Every file roledrake writes into a run folder; a run removes those of
-# an earlier run in the same folder that it does not write itself.
+# Every file roledrake writes into a run folder, each listed in the
+# folder's manifest.json when written (roledrake.io.ResultSet); a run
+# removes only the files of an earlier run that its manifest lists.
 RUN_FILES = ("episodes.csv", "last_episode.csv", "summary.json",
              "scenario.yaml", "policy.npz", "series.csv.gz",
              "learning_curve.png", "last_episode.png", "recording.html",
@@ -305,21 +310,6 @@ def write_results(out_dir: Path, scenario: Scenario,
     return files
 
 
-def clear_stale(out_dir: Path, written: Iterable[Path],
-                names: Iterable[str] = RUN_FILES) -> List[Path]:
-    """Removes the files ``names`` (by default :data:`RUN_FILES`) in
-    ``out_dir`` that are not among ``written`` (left by an earlier run);
-    returns those removed."""
-    keep = {Path(path).name for path in written}
-    removed = []
-    for name in names:
-        path = Path(out_dir) / name
-        if name not in keep and path.is_file():
-            path.unlink()
-            removed.append(path)
-    return removed
-
-
 def summary_lines(summary: Dict[str, object]) -> List[str]:
     """The summary as the lines ``roledrake run`` and ``show`` print
     (missing figures, null in the JSON, as "n/a")."""
@@ -376,32 +366,283 @@ class SavedRun:
         return {r.episode + 1: r.series for r in self.episodes if r.series}
 
 
-def _read_episodes(text: str) -> List[EpisodeResult]:
+# The figures that an episode which ended normally ("reached", "time
+# limit") has finite; one stopped on a fault may hold NaN.
+_FIGURES = ("thf", "tjerk", "oes", "mean_alpha", "max_tracking_error",
+            "thf_integral", "tjerk_integral")
+_NORMAL = ("reached", "time limit")
+POLICY_KEYS = ("q_table", "actions", "algorithm", "episodes_done",
+               "format_version")
+# Bytes of one array of policy.npz at most: a Q-table holds at most 10^6
+# entries (the config's bound), 8 MB of float64.
+_POLICY_MEMBER_LIMIT = 16 << 20
+_SUMMARY_COUNTS = ("episodes", "window", "reached", "violations_total",
+                   "episodes_planned")
+_SUMMARY_NUMBERS = tuple(
+    f"{name}_{end}_mean" for name in ("oes", "thf", "tjerk",
+                                      "completion_time", "mean_alpha")
+    for end in ("first", "last")) + ("oes_change_percent",
+                                     "max_tracking_error")
+
+
+def _refuse(path: Path, problem: str) -> typing.NoReturn:
+    raise ResultFileError(f"{path}: {problem}")
+
+
+def _shown(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _read_bytes(path: Path, manifest) -> bytes:
+    """The bytes of a run file, which the folder's manifest (if any) must
+    list with these bytes."""
+    if not check_listed(path.parent, path.name, manifest):
+        _refuse(path, f"is not listed in {MANIFEST} (not written with the "
+                      f"folder's other files)")
+    data = path.read_bytes()
+    if not data:
+        _refuse(path, "is empty")
+    return data
+
+
+def _read_text(path: Path, manifest) -> str:
+    data = _read_bytes(path, manifest)
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as error:
+        _refuse(path, f"is not UTF-8 text (byte {error.start})")
+
+
+def _check_summary(path: Path, data) -> Dict[str, object]:
+    if not isinstance(data, dict):
+        _refuse(path, f"must hold a JSON object, not a "
+                      f"{type(data).__name__}")
+    for key in _SUMMARY_COUNTS:
+        value = data.get(key)
+        if type(value) is not int or value < 0:
+            _refuse(path, f"{key} must be a whole number >= 0 (got "
+                          f"{_shown(value)})")
+    episodes = data["episodes"]
+    if not (1 <= data["window"] <= episodes and data["reached"] <= episodes
+            and data["episodes_planned"] >= episodes):
+        _refuse(path, f"episodes {episodes}, window {data['window']}, "
+                      f"reached {data['reached']} and episodes_planned "
+                      f"{data['episodes_planned']} do not fit together")
+    for key in ("oes_fell", "partial"):
+        if type(data.get(key)) is not bool:
+            _refuse(path, f"{key} must be true or false (got "
+                          f"{_shown(data.get(key))})")
+    for key in _SUMMARY_NUMBERS:
+        value = data.get(key, "missing")
+        if value is not None and (type(value) not in (int, float)
+                                  or not math.isfinite(value)):
+            _refuse(path, f"{key} must be a number or null (got "
+                          f"{_shown(value)})")
+    origin = data.get("provenance")
+    if origin is not None:
+        if not isinstance(origin, dict):
+            _refuse(path, "provenance must be a JSON object")
+        command = origin.get("command")
+        if (not isinstance(command, list)
+                or not all(isinstance(arg, str) for arg in command)):
+            _refuse(path, "provenance.command must be a list of strings")
+        for key in ("roledrake", "drake", "git_commit", "started", "ended"):
+            if not isinstance(origin.get(key, ""), (str, type(None))):
+                _refuse(path, f"provenance.{key} must be text or null")
+        if origin.get("cpu_count") is not None and type(
+                origin.get("cpu_count")) is not int:
+            _refuse(path, "provenance.cpu_count must be a whole number")
+    return data
+
+
+def _read_summary(folder: Path, manifest) -> Dict[str, object]:
+    path = folder / "summary.json"
+
+    def no_constants(name):
+        raise ValueError(f"{name} (strict JSON writes null)")
+
+    text = _read_text(path, manifest)
+    try:
+        data = json.loads(text, parse_constant=no_constants)
+    except RecursionError:
+        _refuse(path, "is nested too deeply")
+    except ValueError as error:
+        _refuse(path, f"is not strict JSON ({str(error).splitlines()[0]})")
+    return _check_summary(path, data)
+
+
+def _read_episodes(path: Path, manifest) -> List[EpisodeResult]:
+    """The rows of episodes.csv, each checked."""
+    text = _read_text(path, manifest)
+    try:
+        rows = list(csv.reader(io.StringIO(text)))
+    except csv.Error as error:
+        _refuse(path, f"is not CSV ({error})")
+    if not rows or tuple(rows[0]) != EPISODE_COLUMNS:
+        _refuse(path, f"its header is not the columns "
+                      f"{','.join(EPISODE_COLUMNS)} (got "
+                      f"{_shown(','.join(rows[0]) if rows else '')}; "
+                      f"truncated?)")
     types = typing.get_type_hints(EpisodeResult)
     episodes = []
-    for row in csv.DictReader(io.StringIO(text)):
+    for number, row in enumerate(rows[1:], start=1):
+        where = f"row {number}"
+        if len(row) != len(EPISODE_COLUMNS):
+            _refuse(path, f"{where} has {len(row)} fields, not "
+                          f"{len(EPISODE_COLUMNS)} (truncated?)")
         values = {}
-        for field in dataclasses.fields(EpisodeResult):
-            if field.name == "series":
-                continue
-            kind, raw = types[field.name], row[field.name]
-            values[field.name] = (bool(int(raw)) if kind is bool
-                                  else kind(raw))
+        for name, raw in zip(EPISODE_COLUMNS, row):
+            kind = types[name]
+            if kind is str:
+                values[name] = raw
+            elif kind in (int, bool):
+                if not raw.isascii() or not raw.isdigit() or (
+                        kind is bool and raw not in ("0", "1")):
+                    _refuse(path, f"{where}: {name} must be "
+                                  f"{'0 or 1' if kind is bool else 'a whole number >= 0'} "
+                                  f"(got {_shown(raw)})")
+                values[name] = kind(int(raw))
+            else:
+                try:
+                    values[name] = float(raw)
+                except ValueError:
+                    _refuse(path, f"{where}: {name} is not a number (got "
+                                  f"{_shown(raw)})")
+                if math.isinf(values[name]):
+                    _refuse(path, f"{where}: {name} is infinite")
+        if values["episode"] != number:
+            _refuse(path, f"{where}: episode is {values['episode']}, not "
+                          f"{number}")
+        if values["status"] in _NORMAL:
+            bad = [name for name in _FIGURES if math.isnan(values[name])]
+            if values["reached"] and math.isnan(values["completion_time"]):
+                bad.append("completion_time")
+            if bad:
+                _refuse(path, f"{where}: {', '.join(bad)} missing (NaN) in "
+                              f"an episode that ended {values['status']!r}")
         values["episode"] -= 1
         episodes.append(EpisodeResult(**values, series={}))
+    if not episodes:
+        _refuse(path, "holds no episode rows (truncated?)")
     return episodes
 
 
-def _read_series(path: Path) -> Dict[int, Dict[str, np.ndarray]]:
-    with gzip.open(path, "rt", encoding="utf-8") as stream:
-        header = stream.readline().strip().split(",")
-        table = np.loadtxt(stream, delimiter=",", ndmin=2)
-    dim = (len(header) - 3) // 4
-    if header != series_columns(dim):
-        raise ValueError(f"{path}: unexpected columns {header}")
+def policy_shape(scenario: Scenario) -> Optional[typing.Tuple[int, int]]:
+    """The shape of the learned state of ``scenario``'s allocator, the
+    ``q_table`` of policy.npz: fuzzy states x actions for the tabular
+    allocators, states x role moves for ``role_learner``, (0, 0) for the
+    built-ins that learn nothing; None for a user's allocator (which
+    checks it itself)."""
+    from roledrake.checkpoint import q_table_shape
+    from roledrake.config import FEATURE_NAMES, AllocatorKind, allocator_kind
+    shape = q_table_shape(scenario)
+    kind = allocator_kind(scenario)
+    if shape is not None or kind not in AllocatorKind.values():
+        return shape
+    if kind == AllocatorKind.ROLE_LEARNER.value:
+        from roledrake.systems.role_learner import MOVES
+        return (scenario.role_learner.sets_per_signal ** len(FEATURE_NAMES)
+                * len(scenario.learning.actions), len(MOVES))
+    return (0, 0)
+
+
+def _read_policy(path: Path, manifest, scenario: Scenario,
+                 episodes: int) -> np.ndarray:
+    """The Q-table of policy.npz, with every array of the file checked
+    against the scenario and the episodes."""
+    data = _read_bytes(path, manifest)
+    try:
+        with zipfile.ZipFile(io.BytesIO(data)) as archive:
+            sizes = {info.filename: info.file_size
+                     for info in archive.infolist()}
+    except (zipfile.BadZipFile, OSError, EOFError, ValueError):
+        _refuse(path, "is not an .npz archive (truncated, or another kind "
+                      "of file)")
+    missing = [key for key in POLICY_KEYS if f"{key}.npy" not in sizes]
+    if missing:
+        _refuse(path, f"lacks {', '.join(missing)}")
+    if max(sizes.values()) > _POLICY_MEMBER_LIMIT:
+        _refuse(path, f"holds an array of more than "
+                      f"{_POLICY_MEMBER_LIMIT} bytes")
+    try:
+        with np.load(io.BytesIO(data), allow_pickle=False) as policy:
+            arrays = {key: policy[key] for key in POLICY_KEYS}
+    except Exception as error:   # numpy and zipfile raise many kinds
+        if "allow_pickle" in str(error):
+            _refuse(path, "holds Python objects (pickled data), which "
+                          "roledrake does not read")
+        _refuse(path, f"is damaged ({type(error).__name__})")
+    scalars = {"format_version": "iu", "episodes_done": "iu",
+               "algorithm": "U"}
+    for key, kinds in scalars.items():
+        if arrays[key].shape != () or arrays[key].dtype.kind not in kinds:
+            _refuse(path, f"{key} must be a single "
+                          f"{'text' if kinds == 'U' else 'whole number'}")
+    if int(arrays["format_version"]) != POLICY_FORMAT:
+        _refuse(path, f"is of format {int(arrays['format_version'])}, not "
+                      f"{POLICY_FORMAT}")
+    if str(arrays["algorithm"]) != str(scenario.learning.algorithm):
+        _refuse(path, f"algorithm {str(arrays['algorithm'])!r} is not "
+                      f"scenario.yaml's {str(scenario.learning.algorithm)!r}")
+    if int(arrays["episodes_done"]) != episodes:
+        _refuse(path, f"episodes_done is {int(arrays['episodes_done'])}, "
+                      f"but episodes.csv holds {episodes} episodes")
+    actions = arrays["actions"]
+    if (actions.dtype.kind not in "fiu"
+            or actions.tolist() != list(scenario.learning.actions)):
+        _refuse(path, f"actions {_shown(actions.tolist())} are not "
+                      f"scenario.yaml's learning.actions")
+    table = arrays["q_table"]
+    if table.ndim != 2 or table.dtype.kind not in "fiu":
+        _refuse(path, f"q_table must be a 2-D table of numbers (got shape "
+                      f"{list(table.shape)}, dtype {table.dtype})")
+    if not np.isfinite(table).all():
+        _refuse(path, f"q_table holds {int(np.size(table) - np.isfinite(table).sum())} "
+                      f"non-finite values of {table.size}")
+    expected = policy_shape(scenario)
+    if expected is not None and table.shape != expected:
+        _refuse(path, f"q_table has shape {list(table.shape)}, not the "
+                      f"{list(expected)} of scenario.yaml's allocator")
+    return table.astype(float)
+
+
+def _read_series(path: Path, manifest,
+                 episodes: Sequence[EpisodeResult]
+                 ) -> Dict[int, Dict[str, np.ndarray]]:
+    data = _read_bytes(path, manifest)
+    try:
+        text = gzip.decompress(data).decode("utf-8")
+    except (OSError, EOFError, zlib.error, UnicodeDecodeError):
+        _refuse(path, "is not a whole gzip file of UTF-8 text (truncated?)")
+    header, _, body = text.partition("\n")
+    columns = header.strip().split(",")
+    dim = (len(columns) - 3) // 4
+    if dim not in (1, 3) or columns != series_columns(dim):
+        _refuse(path, f"its header is not roledrake's series columns (got "
+                      f"{_shown(header)})")
+    table = np.empty((0, len(columns)))
+    if body.strip():
+        try:
+            table = np.loadtxt(io.StringIO(body), delimiter=",", ndmin=2)
+        except ValueError as error:
+            _refuse(path, f"is damaged ({str(error).splitlines()[0][:80]})")
+    if table.shape[1] != len(columns):
+        _refuse(path, f"rows have {table.shape[1]} values, not "
+                      f"{len(columns)}")
+    numbers = table[:, 0]
+    if not (np.isin(numbers, np.arange(1, len(episodes) + 1)).all()):
+        _refuse(path, f"its episode column holds a number that is not an "
+                      f"episode of episodes.csv (1 to {len(episodes)})")
     found = {}
-    for number in np.unique(table[:, 0]).astype(int):
-        rows = table[table[:, 0] == number]
+    for number in np.unique(numbers).astype(int):
+        rows = table[numbers == number]
+        normal = episodes[number - 1].status in _NORMAL
+        if (not np.isfinite(rows[:, 1]).all()
+                or np.any(np.diff(rows[:, 1]) <= 0)
+                or (normal and not np.isfinite(rows).all())):
+            _refuse(path, f"episode {number}: its times do not increase or "
+                          f"its values are not finite")
         series = {"time": rows[:, 1], "alpha": rows[:, 2]}
         for index, (name, _) in enumerate(_VECTOR_SERIES):
             start = 3 + index * dim
@@ -410,27 +651,44 @@ def _read_series(path: Path) -> Dict[int, Dict[str, np.ndarray]]:
     return found
 
 
-def load(run_dir: Path) -> SavedRun:
-    """Reads a run folder written by ``roledrake run``.
+def load(run_dir: Path, series: bool = True) -> SavedRun:
+    """Reads a run folder written by ``roledrake run``, checking every file
+    it reads: each must be listed in the folder's manifest (when it has
+    one) with its bytes; summary.json's fields, episodes.csv's columns and
+    values, its row count against summary.json, policy.npz's arrays
+    (finite, of the scenario's shape and actions) and series.csv.gz's
+    columns and episodes. ``series=False`` reads no time series (only
+    checks series.csv.gz against the manifest).
 
     Raises:
+        ResultFileError: one line naming the file and what is wrong.
+        ConfigError: scenario.yaml is not a valid scenario.
         FileNotFoundError: the folder lacks scenario.yaml, episodes.csv,
             summary.json or policy.npz.
     """
     folder = Path(run_dir)
-    episodes = _read_episodes((folder / "episodes.csv").read_text())
-    if (folder / "series.csv.gz").is_file():
-        series = _read_series(folder / "series.csv.gz")
-        for result in episodes:
-            result.series = series.get(result.episode + 1, {})
-    with np.load(folder / "policy.npz", allow_pickle=False) as policy:
-        q_table = policy["q_table"]
-    return SavedRun(folder=folder,
-                    scenario=load_scenario(folder / "scenario.yaml"),
-                    episodes=episodes, summary=read_summary(folder),
-                    q_table=q_table)
+    manifest = read_manifest(folder)
+    summary = _read_summary(folder, manifest)
+    _read_bytes(folder / "scenario.yaml", manifest)
+    scenario = load_scenario(folder / "scenario.yaml")
+    episodes = _read_episodes(folder / "episodes.csv", manifest)
+    if len(episodes) != summary["episodes"]:
+        _refuse(folder / "episodes.csv",
+                f"holds {len(episodes)} episodes, but summary.json says "
+                f"{summary['episodes']}")
+    q_table = _read_policy(folder / "policy.npz", manifest, scenario,
+                           len(episodes))
+    path = folder / "series.csv.gz"
+    if path.is_file() and check_listed(folder, path.name, manifest):
+        if series:
+            kept = _read_series(path, manifest, episodes)
+            for result in episodes:
+                result.series = kept.get(result.episode + 1, {})
+    return SavedRun(folder=folder, scenario=scenario, episodes=episodes,
+                    summary=summary, q_table=q_table)
 
 
 def read_summary(run_dir: Path) -> Dict[str, object]:
-    """summary.json of a run folder."""
-    return json.loads((Path(run_dir) / "summary.json").read_text())
+    """summary.json of a run folder, checked (see :func:`load`)."""
+    folder = Path(run_dir)
+    return _read_summary(folder, read_manifest(folder))

@@ -15,7 +15,7 @@ import pytest
 from roledrake import experiments as ex
 from roledrake.config import dump_scenario
 from roledrake.experiments.report import REPORT_FILES
-from roledrake.results import clear_stale
+from roledrake.io import MANIFEST, ResultSet
 from roledrake.sweep import RunResult
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -116,17 +116,21 @@ def test_tiny_reproduction_writes_every_report_file_and_keeps_others(
     # The tiny preset writes every file a report can hold (it has a
     # sensitivity part), so REPORT_FILES names what is really written.
     assert sorted(path.name for path in out.iterdir()) == sorted(
-        [*REPORT_FILES, "notes.txt"])
+        [*REPORT_FILES, MANIFEST, "notes.txt"])
     assert "removed from an earlier reproduction" not in stdout
 
 
-def test_a_reproduction_removes_what_an_earlier_one_left(tmp_path):
-    for name in ("claims.md", "sensitivity.md", "notes.txt"):
-        (tmp_path / name).write_text("earlier")
-    removed = clear_stale(tmp_path, [tmp_path / "claims.md"], REPORT_FILES)
-    assert removed == [tmp_path / "sensitivity.md"]
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["claims.md",
-                                                          "notes.txt"]
+def test_a_reproduction_removes_only_what_an_earlier_one_wrote(tmp_path):
+    with ResultSet(tmp_path) as staging:    # an earlier reproduction
+        for name in ("claims.md", "sensitivity.md"):
+            (staging / name).write_text("earlier")
+    (tmp_path / "notes.txt").write_text("the user's")
+    result_set = ResultSet(tmp_path)
+    with result_set as staging:
+        (staging / "claims.md").write_text("now")
+    assert result_set.removed == [tmp_path / "sensitivity.md"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "claims.md", MANIFEST, "notes.txt"]
 
 
 def test_tiny_claims_table_has_all_six_claims(tiny_run):

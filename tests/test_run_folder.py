@@ -35,22 +35,36 @@ def test_strict_json_writes_null_for_missing_figures():
         "a": None, "b": [None, 1.5], "c": None}
 
 
-def test_a_rerun_clears_stale_files_and_writes_strict_json(tmp_path,
-                                                           capsys):
+def test_a_rerun_clears_its_own_stale_files_only_and_writes_strict_json(
+        tmp_path, capsys):
     out = tmp_path / "out"
     out.mkdir()
-    for name in ("recording.html", "series.csv.gz", "evaluation.csv",
-                 "notes.txt"):
-        (out / name).write_text("from an earlier run\n")
+    # The user's files, which no roledrake command wrote (issue 26: `run
+    # --no-record` deleted a recording.html put there).
+    for name in ("recording.html", "evaluation.csv", "notes.txt"):
+        (out / name).write_text("the user's\n")
+    assert main([*QUICK, "--episodes", "1", "--series", "--out",
+                 str(out)]) == 0
+    assert (out / "series.csv.gz").is_file()
+    capsys.readouterr()
     assert main([*QUICK, "--episodes", "2", "--no-series", "--out",
                  str(out)]) == 0
     printed = capsys.readouterr().out
+    # series.csv.gz, written by the first run and not by this one, is
+    # removed; the user's files are not.
     assert sorted(path.name for path in out.iterdir()) == [
-        "episodes.csv", "last_episode.csv", "last_episode.png",
-        "learning_curve.png", "notes.txt", "policy.npz", "scenario.yaml",
+        "episodes.csv", "evaluation.csv", "last_episode.csv",
+        "last_episode.png", "learning_curve.png", "manifest.json",
+        "notes.txt", "policy.npz", "recording.html", "scenario.yaml",
         "summary.json"]
+    for name in ("recording.html", "evaluation.csv", "notes.txt"):
+        assert (out / name).read_text() == "the user's\n"
     assert ("removed from an earlier run in " in printed
-            and "recording.html" in printed)
+            and "series.csv.gz" in printed)
+    assert sorted(json.loads((out / "manifest.json").read_text())[
+        "files"]) == ["episodes.csv", "last_episode.csv", "last_episode.png",
+                      "learning_curve.png", "policy.npz", "scenario.yaml",
+                      "summary.json"]
     summary = json.loads((out / "summary.json").read_text(),
                          parse_constant=_reject_constant)
     # No episode reaches the target in 0.4 s: no completion time.

@@ -24,7 +24,7 @@ from roledrake.experiments.bench_cost import (calibrate, estimate,
 from roledrake.experiments.leaderboard import (leaderboard, leaderboard_csv,
                                                leaderboard_markdown,
                                                runs_csv)
-from roledrake.io import atomic_write_text
+from roledrake.io import ResultSet, atomic_write_text
 from roledrake.progress import Progress
 from roledrake.sweep import worker_pool
 
@@ -130,13 +130,28 @@ def bench_command(preset_name: str, allocators: Sequence[str],
              "leaderboard.csv": leaderboard_csv(board),
              "times.csv": timing_table(result),
              "leaderboard.md": _page(table, timed, command)}
-    for name, text in files.items():
-        print(f"  {name}: {atomic_write_text(out / name, text)}")
     from roledrake.experiments.bench_figures import plot_columns
-    images = out if docs is None else docs / "images"
-    for path in plot_columns(result.runs, board, label, images).values():
-        print(f"  figure: {path}")
+    # The tables and figures go to a staging folder and replace the
+    # previous bench in ``out`` as one set (roledrake.io.ResultSet): an
+    # interrupt or error while they are written leaves the previous
+    # bench whole, never a mix of two.
+    result_set = ResultSet(out)
+    with result_set as staging:
+        for name, text in files.items():
+            atomic_write_text(staging / name, text)
+        figures = (plot_columns(result.runs, board, label, staging)
+                   if docs is None else {})
+    for name in files:
+        print(f"  {name}: {out / name}")
+    for path in figures.values():
+        print(f"  figure: {out / Path(path).name}")
+    if result_set.removed:
+        print(f"  removed from an earlier bench in {out}: "
+              + ", ".join(path.name for path in result_set.removed))
     if docs is not None:
+        for path in plot_columns(result.runs, board, label,
+                                 docs / "images").values():
+            print(f"  figure: {path}")
         page = docs / "leaderboard.md"
         atomic_write_text(page, files["leaderboard.md"])
         print(f"  leaderboard: {page}")

@@ -27,10 +27,9 @@ from roledrake.experiments.plan import (SERIES_EPISODES, Plan, Study,
                                         run_study, study_cost)
 from roledrake.experiments.presets import TASK_NAMES, Preset
 from roledrake.experiments.why import greedy_table, learning_table
-from roledrake.io import atomic_write_text, write_csv
+from roledrake.io import ResultSet, atomic_write_text, write_csv
 from roledrake.plots import Panel, plot_panels
 from roledrake.progress import Progress
-from roledrake.results import clear_stale
 from roledrake.stats import bootstrap_ci
 from roledrake.sweep import worker_pool
 
@@ -353,8 +352,14 @@ def reproduce(preset: Preset, workers: int, out: Path, command: str) -> None:
         study = run_study(preset, pool,
                           lambda cost: bar.update(cost / workers))
     simulated = time.perf_counter() - started
-    removed = clear_stale(out, write_report(study, out, command),
-                          REPORT_FILES)
+    # The report goes to a staging folder and replaces the previous one
+    # in ``out`` as one set (roledrake.io.ResultSet): an interrupt while
+    # it is written leaves the previous report whole. Of the previous
+    # set, only files its manifest lists are removed.
+    result_set = ResultSet(out)
+    with result_set as staging:
+        write_report(study, staging, command)
+    removed = result_set.removed
     if removed:
         print(f"removed from an earlier reproduction in {out}: "
               + ", ".join(path.name for path in removed))

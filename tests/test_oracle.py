@@ -154,3 +154,35 @@ def test_oracle_verdict_follows_the_paired_interval(oracle, verdict):
     measured, said = ex.oracle_claim(result)
     assert said == verdict
     assert ratio_ci(oracle, [100.0] * 3).text(2) in measured
+
+
+def test_roledrake_oracle_writes_its_files_as_one_set(exhaustive, tmp_path,
+                                                      monkeypatch, capsys):
+    # Issue 26: oracle.json and oracle.md land as one set, with the
+    # folder's manifest; Ctrl-C while they are written leaves the previous
+    # pair whole (not a new oracle.json beside an old oracle.md).
+    from roledrake.experiments import oracle_command as command
+    from roledrake.io import MANIFEST, read_manifest
+    monkeypatch.setattr(command, "installations_left", lambda *a: 0)
+    monkeypatch.setattr(command, "run_oracle",
+                        lambda *args, **kwargs: exhaustive)
+    out = tmp_path / "oracle"
+    assert command.oracle_command(["one_dof"], 1, out, "first") == 0
+    assert set(read_manifest(out)) == {"oracle.json", "oracle.md"}
+    before = {path.name: path.read_bytes() for path in out.iterdir()}
+    assert set(before) == {"oracle.json", "oracle.md", MANIFEST}
+    assert json.loads(before["oracle.json"])[0]["oracle"] == list(
+        exhaustive.oracle)
+    written, real = [], command.atomic_write_text
+
+    def interrupted(path, text):
+        if written:
+            raise KeyboardInterrupt
+        written.append(path)
+        return real(path, text)
+
+    monkeypatch.setattr(command, "atomic_write_text", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        command.oracle_command(["one_dof"], 1, out, "second")
+    assert written   # one of the pair was written before Ctrl-C
+    assert {path.name: path.read_bytes() for path in out.iterdir()} == before

@@ -21,7 +21,7 @@ from roledrake.experiments.oracle import (OracleResult, installations_left,
                                           schedule_text)
 from roledrake.experiments.presets import ORACLE
 from roledrake.experiments.report import markdown_table
-from roledrake.io import atomic_write_text
+from roledrake.io import ResultSet, atomic_write_text
 from roledrake.progress import Progress
 from roledrake.sweep import CountingExecutor, worker_pool
 
@@ -93,6 +93,19 @@ def oracle_command(tasks: Sequence[str], workers: int, out: Path,
                         allow_nan=False) + "\n"
     page = (f"# Oracle\n\nWritten by `{command}`.\n\n{timed}.\n\n{table}\n"
             + "".join(f"- {cost_line(r)}\n" for r in results))
-    for name, text in (("oracle.json", record), ("oracle.md", page)):
-        print(f"  {name}: {atomic_write_text(out / name, text)}")
+    # The two files go to a staging folder and replace the previous
+    # oracle's in ``out`` as one set (roledrake.io.ResultSet): an
+    # interrupt or error while they are written leaves the previous pair
+    # whole, never a new oracle.json beside an old oracle.md. (The search
+    # itself is kept in its cache file, oracle_cache, written on its own.)
+    files = {"oracle.json": record, "oracle.md": page}
+    result_set = ResultSet(out)
+    with result_set as staging:
+        for name, text in files.items():
+            atomic_write_text(staging / name, text)
+    for name in files:
+        print(f"  {name}: {out / name}")
+    if result_set.removed:
+        print(f"  removed from an earlier oracle in {out}: "
+              + ", ".join(path.name for path in result_set.removed))
     return 0

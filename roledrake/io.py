@@ -296,21 +296,46 @@ def _fsync_file(path: Path) -> None:
         os.fsync(stream.fileno())
 
 
+_HELD = (signal.SIGINT, signal.SIGTERM)
+
+
 @contextlib.contextmanager
 def _signals_deferred():
-    """SIGINT and SIGTERM held back inside the block and raised again, to
-    the handlers in place before, when it ends (in the main thread; other
-    threads cannot set handlers)."""
+    """SIGINT and SIGTERM held back inside the block and handed, when it
+    ends, to the handlers in place before (in the main thread; other
+    threads cannot set handlers).
+
+    Both handlers are put back before a held signal is acted on, and the
+    signal is handed to its handler by calling it rather than raised again
+    through the operating system (``signal.raise_signal``): where the
+    handler before was not a Python one (SIG_DFL), re-raising kills the
+    process by the signal; and a signal arriving while the handlers were
+    put back one by one raised inside that loop, leaving the other
+    signal's hold in place.
+    """
     if threading.current_thread() is not threading.main_thread():
         yield
         return
     received = []
-    previous = {signum: signal.signal(signum, lambda s, f: received.append(s))
-                for signum in (signal.SIGINT, signal.SIGTERM)}
+
+    def hold(signum, frame):
+        received.append(signum)
+
+    previous = {}
     try:
+        for signum in _HELD:
+            previous[signum] = signal.signal(signum, hold)
         yield
     finally:
         for signum, handler in previous.items():
-            signal.signal(signum, handler)
+            # None: a handler installed outside Python; the default action
+            # is the nearest Python can put back.
+            signal.signal(signum, signal.SIG_DFL if handler is None
+                          else handler)
     if received:
-        signal.raise_signal(received[0])
+        signum = received[0]
+        handler = previous.get(signum)
+        if callable(handler):
+            handler(signum, None)   # guard's: raises KeyboardInterrupt ...
+        elif handler != signal.SIG_IGN:
+            signal.raise_signal(signum)   # the default action, as unheld

@@ -297,7 +297,8 @@ def _run_claimed(args) -> int:
         ending = ("" if result.status in ("reached", "time limit")
                   else f"  STOPPED: {result.status}")
         bar.write(f"episode {result.episode + 1:3d}/{total}  "
-                  f"OES {result.oes:10.1f}  time "
+                  f"OES {result.oes:10.1f}  THF "
+                  f"{result.thf_integral:7.1f} N s  time "
                   f"{result.completion_time:6.2f} s  violations "
                   f"{result.violations}  mean alpha "
                   f"{result.mean_alpha:.2f}  "

@@ -15,7 +15,8 @@ from typing import Callable, Dict, Optional, Sequence, Tuple
 import numpy as np
 
 from roledrake.config import LearningMode, Scenario, load_scenario
-from roledrake.results import EPISODE_COLUMNS, RunResult, SavedRun
+from roledrake.results import (EPISODE_COLUMNS, EPISODE_FIELDS, RunResult,
+                               SavedRun)
 from roledrake.sweep import run_sweep
 
 
@@ -54,7 +55,7 @@ def evaluation_csv(results: Dict[int, RunResult]) -> str:
         for index, episode in enumerate(result.episodes):
             row = {**episode, "episode": index + 1,
                    "reached": int(episode["reached"])}
-            writer.writerow([seed, *(row[name] for name in EPISODE_COLUMNS)])
+            writer.writerow([seed, *(row[name] for name in EPISODE_FIELDS)])
     return stream.getvalue()
 
 
@@ -63,8 +64,9 @@ def best_fixed_role(scenario: Scenario, episodes: int, workers: int = 2,
                     ) -> Tuple[float, Dict[str, float]]:
     """Runs each of ``learning.actions`` as a fixed role for ``episodes``
     installations of the scenario's seed; returns the role (alpha_1) of
-    the lowest mean OES and its means of OES, THF (N), TJerk (m/s^3) and
-    completion time (s, reached installations only; NaN if none)."""
+    the lowest mean OES and its means of OES, THF (``thf_integral``, N s),
+    TJerk (``tjerk_integral``, m/s^2) and completion time (s, reached
+    installations only; NaN if none)."""
     roles = list(scenario.learning.actions)
     scenarios = [load_scenario(base=scenario, overrides=[
         f"episodes={episodes}", f"learning.mode={LearningMode.FIXED}",
@@ -74,7 +76,7 @@ def best_fixed_role(scenario: Scenario, episodes: int, workers: int = 2,
     oes = [np.mean([e["oes"] for e in r.episodes]) for r in results]
     best = int(np.argmin(oes))
     means = {}
-    for name in ("oes", "thf", "tjerk", "completion_time"):
+    for name in ("oes", "thf_integral", "tjerk_integral", "completion_time"):
         values = np.array([e[name] for e in results[best].episodes], float)
         finite = values[np.isfinite(values)]
         means[name] = float(finite.mean()) if finite.size else math.nan

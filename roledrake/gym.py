@@ -16,7 +16,10 @@ period (``learning.period``, 10 ms) at a time:
 * reward: the paper's per-period reward, minus the increase of the
   running cost (OES) over the step;
 * ``terminated`` at the target (or when the loop stops on a fault, with
-  ``info["status"]`` saying why), ``truncated`` at ``task.time_limit``.
+  ``info["status"]`` saying why), ``truncated`` at ``task.time_limit``;
+* ``info``: ``status``, ``oes`` (the running cost), and the episode's THF
+  and TJerk so far under their names in episodes.csv, ``thf_N_s`` (N s)
+  and ``tjerk_m_s2`` (m/s^2).
 
 ``reset(seed=s)`` reproduces exactly; without a seed the next episode of
 the current seed follows. ``reset`` reuses the built diagram. Under
@@ -33,7 +36,9 @@ import numpy as np
 from gymnasium import spaces
 
 from roledrake.config import MIN_HUMAN_ROLE, load_scenario
+from roledrake.results import column
 from roledrake.runner import STATUS_REACHED, STATUS_TIME_LIMIT, EpisodeRunner
+from roledrake.systems.metrics import TOTAL_NAMES
 
 ENV_ID = "roledrake/RoleAllocation-v0"
 EXTERNAL_ROLE = "roledrake.systems.external_role:make"
@@ -74,6 +79,10 @@ class RoleAllocationEnv(gymnasium.Env):
         self._features = allocator.GetOutputPort("features")
         self._cost = allocator.GetOutputPort("running_cost")
         self._alpha = allocator.GetOutputPort("alpha")
+        metrics = self.runner.system.metrics
+        self._metrics_context = metrics.GetMyContextFromRoot(
+            self.runner.simulator.get_context())
+        self._totals = metrics.GetOutputPort("totals")
         self._seed = self.scenario.seed
         self._episode = -1
         self._last_cost = 0.0
@@ -106,7 +115,11 @@ class RoleAllocationEnv(gymnasium.Env):
         status = self.runner.status
         truncated = status == STATUS_TIME_LIMIT
         terminated = ended and not truncated
-        info = {"status": status, "oes": cost}
+        totals = dict(zip(TOTAL_NAMES, self._totals.Eval(
+            self._metrics_context)))
+        info = {"status": status, "oes": cost,
+                column("thf_integral"): float(totals["thf_integral"]),
+                column("tjerk_integral"): float(totals["tjerk_integral"])}
         if status not in (None, STATUS_REACHED, STATUS_TIME_LIMIT):
             info["fault"] = status
         return self._observation(), reward, terminated, truncated, info

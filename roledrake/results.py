@@ -31,10 +31,14 @@ from roledrake.io import atomic_write_bytes, atomic_write_text
 class EpisodeResult:
     """Figures of one installation and its time series (sampled at 100 Hz).
 
-    THF (N) and TJerk (m/s^3) are sums over the episode's ``ticks`` control
-    ticks, ``thf_integral`` (N s) and ``tjerk_integral`` (m/s^2) their time
-    integrals; OES is Eq. 5 with the scenario's scales, of the form
-    ``metrics.form`` names; ``completion_time`` (s)
+    ``thf_integral`` is THF, the time integral of |f_h| (N s), and
+    ``tjerk_integral`` TJerk, the integral of |jerk| (m/s^2); ``thf`` and
+    ``tjerk`` are the paper-literal sums of |f_h| and |jerk| over the
+    episode's ``ticks`` control ticks (the sum form of ``metrics.form``),
+    which grow as the tick shrinks and so carry no unit. OES is Eq. 5
+    with the scenario's scales, of the form ``metrics.form`` names; the
+    files name each figure with its unit (:data:`COLUMN_OF`).
+    ``completion_time`` (s)
     is NaN when the target was not reached within the time limit;
     ``max_tracking_error`` (m) is the largest distance between the panel
     and the admittance command over the 100 Hz samples.
@@ -99,10 +103,44 @@ class RunResult:
         return len(self.episodes)
 
 
-EPISODE_COLUMNS = ("episode", "thf", "tjerk", "oes", "completion_time",
-                   "reached", "violations", "mean_alpha", "ticks",
-                   "max_tracking_error", "status", "oscillation_index",
-                   "thf_integral", "tjerk_integral")
+# The name in the files (episodes.csv, summary.json, evaluation.csv, the
+# bench's tables) of each EpisodeResult figure: the unit at the end of the
+# name (N_s for N s, m_s2 for m/s^2, s, m, N); the paper-literal sums over
+# control ticks are *_tick_sum, with no unit; the rest are pure numbers.
+COLUMN_OF = {"episode": "episode", "thf_integral": "thf_N_s",
+             "tjerk_integral": "tjerk_m_s2", "oes": "oes",
+             "completion_time": "completion_time_s", "reached": "reached",
+             "violations": "violations", "mean_alpha": "mean_alpha",
+             "ticks": "ticks", "max_tracking_error": "max_tracking_error_m",
+             "status": "status", "oscillation_index": "oscillation_index",
+             "thf": "thf_tick_sum", "tjerk": "tjerk_tick_sum",
+             "peak_force": "peak_force_N"}
+# EpisodeResult fields in the order of the columns of episodes.csv.
+EPISODE_FIELDS = ("episode", "thf_integral", "tjerk_integral", "oes",
+                  "completion_time", "reached", "violations", "mean_alpha",
+                  "ticks", "max_tracking_error", "status",
+                  "oscillation_index", "thf", "tjerk")
+EPISODE_COLUMNS = tuple(COLUMN_OF[name] for name in EPISODE_FIELDS)
+# The figures the summary compares between the first and last windows.
+SUMMARY_FIELDS = ("oes", "thf_integral", "tjerk_integral", "completion_time",
+                  "mean_alpha")
+
+
+def column(field: str) -> str:
+    """The name in the files of the figure ``field`` (itself when it has
+    none in :data:`COLUMN_OF`)."""
+    return COLUMN_OF.get(field, field)
+
+
+class OldFormatError(ValueError):
+    """A results file written before its figures' names carried units."""
+
+
+def _old_format(path: Path, name: str) -> OldFormatError:
+    return OldFormatError(
+        f"{path}: written by an older roledrake ({name!r} and no "
+        f"'thf_N_s'; the figures' names now carry units): run "
+        f"'roledrake run' again to rewrite it")
 
 
 def comparison_window(episodes: int, window: int = 5) -> int:
@@ -116,23 +154,25 @@ def learning_summary(results: Sequence[EpisodeResult],
                      window: int = 5) -> Dict[str, object]:
     """Did OES fall from the first ``window`` episodes to the last?
 
-    Gives the mean OES, THF, TJerk, completion time (reached episodes only)
-    and mean alpha_1 over the first and the last ``window`` episodes; with
-    fewer than 2 * window episodes the window shrinks to half the run.
+    Gives the mean OES, THF (N s), TJerk (m/s^2), completion time (s,
+    reached episodes only) and mean alpha_1 over the first and the last
+    ``window`` episodes, keyed by their names in the files
+    (``thf_N_s_first_mean``, ...); with fewer than 2 * window episodes the
+    window shrinks to half the run.
     """
     window = comparison_window(len(results), window)
     summary: Dict[str, object] = {"episodes": len(results), "window": window}
-    for name in ("oes", "thf", "tjerk", "completion_time", "mean_alpha"):
-        values = np.array([getattr(r, name) for r in results], dtype=float)
-        summary[f"{name}_first_mean"] = _nanmean(values[:window])
-        summary[f"{name}_last_mean"] = _nanmean(values[-window:])
+    for field in SUMMARY_FIELDS:
+        values = np.array([getattr(r, field) for r in results], dtype=float)
+        summary[f"{column(field)}_first_mean"] = _nanmean(values[:window])
+        summary[f"{column(field)}_last_mean"] = _nanmean(values[-window:])
     first, last = summary["oes_first_mean"], summary["oes_last_mean"]
     summary["oes_change_percent"] = (100.0 * (last - first) / first
                                      if first else math.nan)
     summary["oes_fell"] = bool(last < first)
     summary["reached"] = int(sum(r.reached for r in results))
     summary["violations_total"] = int(sum(r.violations for r in results))
-    summary["max_tracking_error"] = float(max(
+    summary["max_tracking_error_m"] = float(max(
         r.max_tracking_error for r in results))
     return summary
 
@@ -151,7 +191,7 @@ def episodes_csv(results: Sequence[EpisodeResult]) -> str:
         row = result.summary()
         row["episode"] += 1
         row["reached"] = int(row["reached"])
-        writer.writerow([row[name] for name in EPISODE_COLUMNS])
+        writer.writerow([row[name] for name in EPISODE_FIELDS])
     return stream.getvalue()
 
 
@@ -343,9 +383,9 @@ def summary_lines(summary: Dict[str, object]) -> List[str]:
             f"{label} {number(summary[f'{name}_first_mean'], fmt)} -> "
             f"{number(summary[f'{name}_last_mean'], fmt)}"
             for name, label, fmt in (
-                ("thf", "THF (N)", ".0f"),
-                ("tjerk", "TJerk (m/s^3)", ".0f"),
-                ("completion_time", "time (s)", ".2f"),
+                ("thf_N_s", "THF (N s)", ".1f"),
+                ("tjerk_m_s2", "TJerk (m/s^2)", ".1f"),
+                ("completion_time_s", "time (s)", ".2f"),
                 ("mean_alpha", "mean alpha", ".2f")))]
     if summary.get("partial"):
         lines.append(f"  PARTIAL: interrupted after {total} of "
@@ -376,15 +416,19 @@ class SavedRun:
         return {r.episode + 1: r.series for r in self.episodes if r.series}
 
 
-def _read_episodes(text: str) -> List[EpisodeResult]:
+def _read_episodes(path: Path) -> List[EpisodeResult]:
     types = typing.get_type_hints(EpisodeResult)
+    reader = csv.DictReader(io.StringIO(path.read_text()))
+    if "thf_N_s" not in (reader.fieldnames or ()) and "thf" in (
+            reader.fieldnames or ()):
+        raise _old_format(path, "thf")
     episodes = []
-    for row in csv.DictReader(io.StringIO(text)):
+    for row in reader:
         values = {}
         for field in dataclasses.fields(EpisodeResult):
             if field.name == "series":
                 continue
-            kind, raw = types[field.name], row[field.name]
+            kind, raw = types[field.name], row[column(field.name)]
             values[field.name] = (bool(int(raw)) if kind is bool
                                   else kind(raw))
         values["episode"] -= 1
@@ -416,9 +460,12 @@ def load(run_dir: Path) -> SavedRun:
     Raises:
         FileNotFoundError: the folder lacks scenario.yaml, episodes.csv,
             summary.json or policy.npz.
+        OldFormatError: episodes.csv or summary.json was written before
+            the figures' names carried units (its THF is ``thf``, a sum
+            over ticks); the message names the file.
     """
     folder = Path(run_dir)
-    episodes = _read_episodes((folder / "episodes.csv").read_text())
+    episodes = _read_episodes(folder / "episodes.csv")
     if (folder / "series.csv.gz").is_file():
         series = _read_series(folder / "series.csv.gz")
         for result in episodes:
@@ -432,5 +479,14 @@ def load(run_dir: Path) -> SavedRun:
 
 
 def read_summary(run_dir: Path) -> Dict[str, object]:
-    """summary.json of a run folder."""
-    return json.loads((Path(run_dir) / "summary.json").read_text())
+    """summary.json of a run folder.
+
+    Raises:
+        OldFormatError: it was written before the figures' names carried
+            units.
+    """
+    path = Path(run_dir) / "summary.json"
+    summary = json.loads(path.read_text())
+    if "thf_first_mean" in summary and "thf_N_s_first_mean" not in summary:
+        raise _old_format(path, "thf_first_mean")
+    return summary

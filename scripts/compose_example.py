@@ -17,6 +17,7 @@ from roledrake.config import (AdmittanceConfig, MetricsConfig,
                               OneDofTaskConfig, OperatorConfig)
 from roledrake.systems import (AdmittanceController, CooperationMetrics,
                                HumanForceModel, PhysiologicalForce)
+from roledrake.systems.metrics import TOTAL_NAMES
 from roledrake.task import TaskGeometry
 
 
@@ -65,10 +66,12 @@ def main(duration: float = 8.0, seed: int = 0) -> None:
     simulator.AdvanceTo(duration)
     totals = metrics.GetOutputPort("totals").Eval(
         metrics.GetMyContextFromRoot(simulator.get_context()))
-    thf, tjerk, oes, violations, reached, ticks = totals[:6]
-    print(f"after {duration} s: THF {thf:.0f} N, TJerk {tjerk:.0f} m/s^3, "
-          f"OES {oes:.1f}, violations {violations:.0f}, "
-          f"reached {bool(reached)}")
+    figures = dict(zip(TOTAL_NAMES, totals))
+    print(f"after {duration} s: THF {figures['thf_integral']:.1f} N s, "
+          f"TJerk {figures['tjerk_integral']:.1f} m/s^2, "
+          f"OES {figures['oes']:.1f}, "
+          f"violations {figures['violations']:.0f}, "
+          f"reached {bool(figures['reached'])}")
 
 
 if __name__ == "__main__":

@@ -58,8 +58,9 @@ def main() -> None:
         summaries = {name: (summary, wall) for name, summary, wall in
                      pool.map(run, RUNS)}
 
-    print("| run | episodes | OES first | OES last | change | THF first | "
-          "THF last | TJerk first | TJerk last | time first (s) | "
+    print("| run | episodes | OES first | OES last | change | "
+          "THF first (N s) | THF last (N s) | TJerk first (m/s^2) | "
+          "TJerk last (m/s^2) | time first (s) | "
           "time last (s) | alpha first | alpha last | reached | "
           "violations | max tracking error (mm) | wall (s) |")
     print("|" + " --- |" * 17)
@@ -67,14 +68,16 @@ def main() -> None:
         print(f"| {name} | {s['episodes']} (window {s['window']}) | "
               f"{s['oes_first_mean']:.1f} | {s['oes_last_mean']:.1f} | "
               f"{s['oes_change_percent']:+.1f} % | "
-              f"{s['thf_first_mean']:.0f} | {s['thf_last_mean']:.0f} | "
-              f"{s['tjerk_first_mean']:.0f} | {s['tjerk_last_mean']:.0f} | "
-              f"{s['completion_time_first_mean']:.2f} | "
-              f"{s['completion_time_last_mean']:.2f} | "
+              f"{s['thf_N_s_first_mean']:.1f} | "
+              f"{s['thf_N_s_last_mean']:.1f} | "
+              f"{s['tjerk_m_s2_first_mean']:.1f} | "
+              f"{s['tjerk_m_s2_last_mean']:.1f} | "
+              f"{s['completion_time_s_first_mean']:.2f} | "
+              f"{s['completion_time_s_last_mean']:.2f} | "
               f"{s['mean_alpha_first_mean']:.2f} | "
               f"{s['mean_alpha_last_mean']:.2f} | "
               f"{s['reached']}/{s['episodes']} | {s['violations_total']} | "
-              f"{1000 * s['max_tracking_error']:.2f} | {wall:.1f} |")
+              f"{1000 * s['max_tracking_error_m']:.2f} | {wall:.1f} |")
     print(f"\ntotal wall time {time.perf_counter() - started:.1f} s "
           f"with {args.workers} workers")
 

@@ -28,20 +28,33 @@ from pathlib import Path
 import pytest
 
 from roledrake.readings import PREVIOUS_READINGS
+from roledrake.results import EPISODE_COLUMNS, column
 
 BEFORE = Path(__file__).parent / "data" / "before_move"
 
 
 def _columns(text: str, names) -> str:
-    """The CSV ``text`` cut to the columns ``names``, written as the
-    runner writes it."""
+    """The CSV ``text`` cut to the columns ``names`` of the stored files,
+    written as the runner writes it. The stored files name the columns by
+    the EpisodeResult fields (``thf``, the sum over ticks, and
+    ``completion_time``); episodes.csv now names them with their units
+    (``thf_tick_sum``, ``completion_time_s``: ``column``), the numbers
+    unchanged."""
     rows = list(csv.DictReader(io.StringIO(text)))
     stream = io.StringIO()
     writer = csv.writer(stream, lineterminator="\n")
     writer.writerow(names)
     for row in rows:
-        writer.writerow([row[name] for name in names])
+        writer.writerow([row[column(name)] for name in names])
     return stream.getvalue()
+
+
+def test_the_stored_columns_are_found_under_their_new_names():
+    names = (BEFORE / "one_dof_3_episodes.csv").read_text().splitlines()[0]
+    renamed = {name: column(name) for name in names.split(",")}
+    assert renamed["thf"] == "thf_tick_sum"
+    assert renamed["completion_time"] == "completion_time_s"
+    assert set(renamed.values()) <= set(EPISODE_COLUMNS)
 
 
 @pytest.mark.parametrize("task, episodes, before", [

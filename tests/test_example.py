@@ -14,6 +14,8 @@ def test_compose_example_runs(capsys):
     printed = capsys.readouterr().out
     assert "reached True" in printed
     assert "violations 0" in printed
+    # THF and TJerk are the integrals, in their units.
+    assert " N s, TJerk " in printed and " m/s^2, OES " in printed
 
 
 def test_readme_composition_snippet_builds():

@@ -94,7 +94,11 @@ def test_cli_run_writes_results(tmp_path):
     assert summary["episodes"] == 2
     assert "OES" in completed.stdout
     rows = (out / "episodes.csv").read_text().strip().splitlines()
-    assert len(rows) == 3 and rows[0].startswith("episode,thf,tjerk,oes")
+    assert len(rows) == 3 and rows[0].startswith(
+        "episode,thf_N_s,tjerk_m_s2,oes,completion_time_s")
+    assert "THF (N s)" in completed.stdout and "TJerk (m/s^2)" in (
+        completed.stdout)
+    assert "THF (N)" not in completed.stdout
 
 
 def test_cli_run_records_html(tmp_path):

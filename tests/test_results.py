@@ -36,6 +36,11 @@ def test_summary_compares_first_and_last_five():
     assert summary["oes_change_percent"] == pytest.approx(-50.0)
     assert summary["oes_fell"] is True
     assert summary["violations_total"] == 15
+    # THF and TJerk are the integrals (N s, m/s^2), under unit names.
+    assert summary["thf_N_s_first_mean"] == pytest.approx(0.002 * 14.0)
+    assert summary["tjerk_m_s2_last_mean"] == pytest.approx(0.003 * 7.0)
+    assert not any(key.startswith(("thf_first", "thf_tick"))
+                   for key in summary)
 
 
 def test_summary_window_shrinks_and_skips_unreached_times():
@@ -45,7 +50,7 @@ def test_summary_window_shrinks_and_skips_unreached_times():
     assert summary["window"] == 1
     assert summary["oes_fell"] is False
     assert summary["reached"] == 2
-    assert summary["completion_time_last_mean"] == pytest.approx(6.0)
+    assert summary["completion_time_s_last_mean"] == pytest.approx(6.0)
 
 
 def test_tables_have_one_row_per_episode_and_sample():
@@ -53,6 +58,11 @@ def test_tables_have_one_row_per_episode_and_sample():
     rows = list(csv.DictReader(io.StringIO(episodes_csv(results))))
     assert [row["episode"] for row in rows] == ["1", "2"]
     assert float(rows[1]["oes"]) == 2.0 and rows[1]["reached"] == "1"
+    assert list(rows[0])[:3] == ["episode", "thf_N_s", "tjerk_m_s2"]
+    assert float(rows[1]["thf_N_s"]) == results[1].thf_integral
+    assert float(rows[1]["thf_tick_sum"]) == results[1].thf
+    assert float(rows[1]["tjerk_tick_sum"]) == results[1].tjerk
+    assert "completion_time_s" in rows[0] and "thf" not in rows[0]
     table = list(csv.reader(io.StringIO(series_csv(results[0]))))
     assert table[0][:4] == ["time", "alpha", "f_h_x", "f_h_y"]
     assert len(table) == 4 and len(table[0]) == 2 + 4 * 3

@@ -16,7 +16,7 @@ import pytest
 from roledrake import experiments as ex
 from roledrake.cli import main
 from roledrake.config import dump_scenario
-from roledrake.results import load, strict_json
+from roledrake.results import OldFormatError, column, load, strict_json
 from roledrake.sweep import run_scenario, run_sweep
 
 # A 1-DOF run of 0.4 s installations (about 0.1 s of compute each).
@@ -54,7 +54,7 @@ def test_a_rerun_clears_stale_files_and_writes_strict_json(tmp_path,
     summary = json.loads((out / "summary.json").read_text(),
                          parse_constant=_reject_constant)
     # No episode reaches the target in 0.4 s: no completion time.
-    assert summary["completion_time_last_mean"] is None
+    assert summary["completion_time_s_last_mean"] is None
     assert summary["partial"] is False
     origin = summary["provenance"]
     assert origin["drake"] == "1.51.1" and origin["cpu_count"] >= 1
@@ -68,6 +68,37 @@ def test_a_rerun_clears_stale_files_and_writes_strict_json(tmp_path,
     shown = capsys.readouterr().out
     assert shown.splitlines()[0] == printed.splitlines()[0]
     assert "made by: roledrake run" in shown and "drake 1.51.1" in shown
+    assert "THF (N s)" in shown and "TJerk (m/s^2)" in shown
+    # A folder written before the names carried units is refused, in one
+    # line naming the file.
+    assert load(out).episodes[0].thf_integral > 0
+    _write_before_units(out)
+    with pytest.raises(OldFormatError, match="episodes.csv.*'thf'"):
+        load(out)
+    assert main(["show", str(out)]) == 2
+    refused = capsys.readouterr().err.strip().splitlines()
+    assert len(refused) == 1 and "summary.json" in refused[0]
+    assert "thf_first_mean" in refused[0]
+
+
+def _write_before_units(out):
+    """Renames episodes.csv's columns and summary.json's keys back to the
+    names they had before they carried units."""
+    back = {new: old for old, new in
+            (("completion_time", "completion_time_s"),
+             ("max_tracking_error", "max_tracking_error_m"),
+             ("thf", "thf_tick_sum"), ("tjerk", "tjerk_tick_sum"),
+             ("thf_integral", "thf_N_s"),
+             ("tjerk_integral", "tjerk_m_s2"))}
+    episodes = out / "episodes.csv"
+    lines = episodes.read_text().splitlines(keepends=True)
+    lines[0] = ",".join(back.get(name, name)
+                        for name in lines[0].strip().split(",")) + "\n"
+    episodes.write_text("".join(lines))
+    summary = json.loads((out / "summary.json").read_text())
+    summary = {key.replace("thf_N_s", "thf").replace("tjerk_m_s2", "tjerk")
+               : value for key, value in summary.items()}
+    (out / "summary.json").write_text(json.dumps(summary))
 
 
 def test_version_names_roledrake_and_drake(capsys):
@@ -111,8 +142,8 @@ def test_load_and_evaluate_round_trip_bit_for_bit(tmp_path, capsys):
         (out / "evaluation.csv").read_text())))
     assert len(rows) == len(expected.episodes)
     for row, episode in zip(rows, expected.episodes):
-        for name in ("thf", "tjerk", "oes", "mean_alpha"):
-            assert float(row[name]) == episode[name], name
+        for name in ("thf", "tjerk", "thf_integral", "oes", "mean_alpha"):
+            assert float(row[column(name)]) == episode[name], name
         assert row["status"] == episode["status"]
 
 

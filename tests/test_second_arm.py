@@ -36,7 +36,7 @@ def test_the_example_runs_from_the_command_line(in_repository, tmp_path,
     with open(tmp_path / "episodes.csv") as stream:
         (row,) = csv.DictReader(stream)
     assert row["status"] == "time limit"
-    assert 0 < float(row["max_tracking_error"]) < 1e-3   # m
+    assert 0 < float(row["max_tracking_error_m"]) < 1e-3
 
 
 def test_the_example_arm_holds_the_panel_face_on(in_repository):

@@ -16,10 +16,14 @@ from typing import Dict, List, Sequence, Tuple
 import numpy as np
 
 from roledrake.experiments.bench import ORACLE, BenchRun
+from roledrake.results import column
 from roledrake.stats import Estimate, bootstrap_ci, holm, ratio_ci
 
-# Columns of the board, from the episodes' figures: (field, label).
-METRICS = (("oes", "OES"), ("thf", "THF (N)"), ("tjerk", "TJerk (m/s^3)"),
+# Columns of the board, from the episodes' figures: (field, label); THF
+# and TJerk are the time integrals. The CSVs name each by its unit-carrying
+# name (roledrake.results.column: thf_N_s, ...).
+METRICS = (("oes", "OES"), ("thf_integral", "THF (N s)"),
+           ("tjerk_integral", "TJerk (m/s^2)"),
            ("completion_time", "time (s)"), ("violations", "violations"),
            ("oscillation_index", "oscillation index"),
            ("peak_force", "peak force (N)"))
@@ -38,7 +42,8 @@ def runs_csv(runs: Sequence[BenchRun]) -> str:
     stream = io.StringIO()
     writer = csv.writer(stream)
     writer.writerow(("allocator", "operator", "stratum", "draw", "seed",
-                     "episode", *(name for name, _ in METRICS), "reached",
+                     "episode", *(column(name) for name, _ in METRICS),
+                     "reached",
                      "status", *(f"operator.{name}" for name in fields)))
     for run in runs:
         for number, episode in enumerate(run.episodes, 1):
@@ -161,14 +166,15 @@ def leaderboard(runs: Sequence[BenchRun], best_fixed: str) -> Leaderboard:
 
 
 def leaderboard_csv(board: Leaderboard) -> str:
-    """Tidy: one row per allocator and quantity, mean, CI and n."""
+    """Tidy: one row per allocator and quantity (by its unit-carrying
+    name, :func:`roledrake.results.column`), mean, CI and n."""
     stream = io.StringIO()
     writer = csv.writer(stream)
     writer.writerow(("allocator", "quantity", "mean", "ci_low", "ci_high",
                      "n"))
     for name in board.order():
         for quantity, estimate in board.estimates[name].items():
-            writer.writerow([name, quantity, repr(estimate.mean),
+            writer.writerow([name, column(quantity), repr(estimate.mean),
                              repr(estimate.low), repr(estimate.high),
                              estimate.n])
     return stream.getvalue()

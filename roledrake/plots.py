@@ -13,11 +13,12 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.ticker import MaxNLocator  # noqa: E402
+from matplotlib.ticker import MaxNLocator, ScalarFormatter  # noqa: E402
 import numpy as np  # noqa: E402
 
 from roledrake.io import atomic_write_bytes  # noqa: E402
-from roledrake.results import EpisodeResult  # noqa: E402
+from roledrake.results import (EpisodeResult,  # noqa: E402
+                               comparison_window)
 
 
 def _save(figure, path: Path) -> Path:
@@ -27,19 +28,33 @@ def _save(figure, path: Path) -> Path:
     return atomic_write_bytes(path, buffer.getvalue())
 
 
-# Per-episode figures of the learning curve: (field, axis label).
-CURVE_PANELS = (("oes", "OES (normalised)"), ("thf", "THF (N, summed)"),
-                ("tjerk", "TJerk (m/s$^3$, summed)"),
+# Per-episode figures of the learning curve: (EpisodeResult field, axis
+# label); THF and TJerk are the time integrals, in N s and m/s^2.
+CURVE_PANELS = (("oes", "OES"), ("thf_integral", "THF (N s)"),
+                ("tjerk_integral", "TJerk (m/s$^2$)"),
                 ("completion_time", "completion time (s)"))
 PHASE_COLOURS = {"transport": "tab:green", "approach": "tab:orange",
                  "insertion": "tab:red"}
+# Width (s) of the running mean drawn over the alpha_1 trace.
+ALPHA_MEAN_WINDOW = 1.0
+
+
+def plain_axis(axis) -> None:
+    """Ticks in plain numbers, without an offset or power label ("1e6" or
+    "+4e4" at the axis end)."""
+    formatter = ScalarFormatter(useOffset=False)
+    formatter.set_scientific(False)
+    axis.set_major_formatter(formatter)
 
 
 def plot_learning_curve(results: Sequence[EpisodeResult], path: Path,
                         reference: Optional[Dict[str, float]] = None,
                         reference_label: str = "best fixed role") -> Path:
-    """OES, THF, TJerk and completion time per episode (the paper's Figs.
-    8 and 9, with the force and jerk terms OES weighs).
+    """OES, THF (N s), TJerk (m/s^2) and completion time per episode (the
+    paper's Figs. 8 and 9, with the force and jerk terms OES weighs);
+    lower is better in every panel. The first and last windows the run's
+    summary compares (:func:`roledrake.results.comparison_window`) are
+    shaded.
 
     Args:
         results: the run's episodes.
@@ -49,37 +64,67 @@ def plot_learning_curve(results: Sequence[EpisodeResult], path: Path,
         reference_label: its legend label.
     """
     episodes = np.array([r.episode + 1 for r in results])
+    window = comparison_window(len(results))
+    spans = (((episodes[0] - 0.5, episodes[window - 1] + 0.5),
+              (episodes[-window] - 0.5, episodes[-1] + 0.5))
+             if len(results) else ())
     figure, axes = plt.subplots(2, 2, figsize=(10, 6.5), sharex=True,
                                 layout="constrained")
     for ax, (name, label) in zip(axes.flat, CURVE_PANELS):
         values = np.array([getattr(r, name) for r in results], float)
+        for index, (low, high) in enumerate(spans):
+            ax.axvspan(low, high, color="0.85", zorder=0, label=(
+                f"compared: first and last {window}" if index == 0
+                else None))
         ax.plot(episodes, values, "o-", markersize=3, label="learning")
         if reference is not None and np.isfinite(reference.get(name,
                                                                np.nan)):
             ax.axhline(reference[name], color="0.3", linestyle="--",
                        label=reference_label)
-            ax.legend(fontsize=8)
         if not np.isfinite(values).any():
             _no_data(ax, "no data: no installation reached the target"
                      if name == "completion_time" else "no data")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+        plain_axis(ax.yaxis)
+    axes.flat[0].legend(fontsize=8)
     for ax in axes[1]:
         ax.set_xlabel("installation (episode)")
-    figure.suptitle(f"Learning curve ({len(results)} installations)")
+    figure.suptitle(f"Learning curve, {len(results)} installations "
+                    f"(lower is better)")
     return _save(figure, path)
+
+
+def running_mean(values: np.ndarray, samples: int) -> np.ndarray:
+    """Centred mean over ``samples`` neighbouring values (fewer at the
+    ends, where the window is cut to the series)."""
+    values = np.asarray(values, float)
+    samples = max(1, min(int(samples), values.size))
+    kernel = np.ones(samples)
+    return (np.convolve(values, kernel, mode="same")
+            / np.convolve(np.ones(values.size), kernel, mode="same"))
 
 
 def plot_episode(result: EpisodeResult, path: Path,
                  phases: Optional[Dict[str, float]] = None) -> Path:
     """alpha_1 and |f_h| over time in one episode (Figs. 10 and 11), with
     the start time (s) of each task phase marked when ``phases`` is given
-    (:func:`roledrake.task.phase_starts`)."""
+    (:func:`roledrake.task.phase_starts`). alpha_1, which may switch every
+    learning period, is a light step trace under its running mean over
+    :data:`ALPHA_MEAN_WINDOW`."""
     series = result.series
     time = series["time"]
     figure, (top, bottom) = plt.subplots(2, 1, figsize=(7, 6), sharex=True,
                                          layout="constrained")
-    top.step(time, series["alpha"], where="post", color="tab:purple")
+    top.step(time, series["alpha"], where="post", color="tab:purple",
+             alpha=0.25, linewidth=0.6, label=r"$\alpha_1$")
+    if time.size > 1:
+        step = float(np.median(np.diff(time)))
+        top.plot(time, running_mean(series["alpha"],
+                                    round(ALPHA_MEAN_WINDOW / step)),
+                 color="tab:purple", linewidth=2,
+                 label=f"{ALPHA_MEAN_WINDOW:g} s running mean")
     top.set_ylabel(r"human role $\alpha_1$")
     top.set_ylim(0, 1.05)
     top.set_title(f"Episode {result.episode + 1} ({result.status})")
@@ -89,11 +134,12 @@ def plot_episode(result: EpisodeResult, path: Path,
     bottom.set_xlabel("time (s)")
     for ax in (top, bottom):
         ax.grid(alpha=0.3)
+        plain_axis(ax.yaxis)
         for phase, start in (phases or {}).items():
             ax.axvline(start, color=PHASE_COLOURS[phase], linestyle="--",
-                       linewidth=1, label=f"{phase} from {start:.2f} s")
-    if phases:
-        top.legend(fontsize=8, loc="lower right")
+                       linewidth=1, label=(f"{phase} from {start:.2f} s"
+                                           if ax is top else None))
+    top.legend(fontsize=8, loc="lower right")
     return _save(figure, path)
 
 

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from roledrake.config import load_scenario
+from roledrake.experiments import leaderboard as leaderboard_module
 from roledrake.experiments.bench import (BENCH_PRESETS, HELD_OUT_DRAW,
                                          ORACLE, BenchRun, JobTime, entries,
                                          planned_installations, run_bench)
@@ -27,7 +28,8 @@ from roledrake.stats import holm
 def _run(allocator, operator, *oes, stratum="nominal"):
     person = Operator(stratum, operator, {"feedback_delay": 0.15})
     return BenchRun(allocator, person, 100, [
-        {"oes": value, "thf": 1.0, "tjerk": 2.0, "completion_time": 5.0,
+        {"oes": value, "thf": 1.0, "tjerk": 2.0, "thf_integral": 0.001,
+         "tjerk_integral": 0.002, "completion_time": 5.0,
          "violations": 0, "oscillation_index": 0.1, "peak_force": 30.0,
          "reached": True, "status": "reached"} for value in oes])
 
@@ -63,6 +65,15 @@ def test_the_leaderboard_by_hand():
     assert board.winners() == ["mine"]
     rows = list(csv.DictReader(io.StringIO(leaderboard_csv(board))))
     assert {"allocator": "mine", "quantity": "oes"}.items() <= rows[0].items()
+    # THF on the board is the integral, named with its unit.
+    assert {"allocator": "mine", "quantity": "thf_N_s",
+            "mean": "0.001"}.items() <= rows[1].items()
+    assert "| THF (N s) | TJerk (m/s^2) |" in leaderboard_markdown(
+        board, "oracle")
+    assert runs_csv(runs).splitlines()[0].startswith(
+        "allocator,operator,stratum,draw,seed,episode,oes,thf_N_s,"
+        "tjerk_m_s2,completion_time_s,violations,oscillation_index,"
+        "peak_force_N,")
     assert headline(board).startswith(
         "Yes: mine beats the best fixed role (fixed 0.4, chosen on "
         "training units)")
@@ -117,7 +128,8 @@ def test_no_printed_interval_of_a_positive_quantity_goes_below_zero(seed):
         for name in names:
             run = _run(name, op, *np.exp(rng.normal(1.0, 1.5, size=2)))
             for episode in run.episodes:
-                for field in ("thf", "tjerk", "completion_time",
+                for field in ("thf_integral", "tjerk_integral",
+                              "completion_time",
                               "peak_force", "oscillation_index"):
                     episode[field] = float(np.exp(rng.normal(0, 2)))
                 episode["violations"] = int(rng.integers(0, 3))
@@ -268,7 +280,7 @@ def test_the_tiny_preset_trains_then_scores_every_entry(tmp_path,
     assert "oracle" not in {time.phase for time in again.times}
     rows = list(csv.DictReader(io.StringIO(runs_csv(runs))))
     assert len(rows) == len(runs) * preset.eval_episodes
-    assert all(float(row["peak_force"]) > 0 for row in rows)
+    assert all(float(row["peak_force_N"]) > 0 for row in rows)
     assert "operator.feedback_delay" in rows[0]
     phases = {(time.allocator, time.phase) for time in result.times}
     assert ("q_learning", "train") in phases and ("fixed 0.4", "train") \
@@ -326,3 +338,37 @@ def test_the_times_file_reads_back(tmp_path):
     back = read_timing_table(path)
     assert back[0] == times[0]
     assert back[1].episodes == 40 and np.isnan(back[1].cpu_time)
+
+
+def test_bench_figures_skip_an_all_zero_column_and_keep_linear_axes(
+        tmp_path, monkeypatch):
+    from roledrake.experiments.bench_figures import plot_column, plot_columns
+    runs = [_run(name, op, value * (1 + op))
+            for name, value in (("fixed 0.4", 10.0), ("fixed 0.8", 30.0),
+                                (ORACLE, 11.0), ("mine", 5.0))
+            for op in (1, 2)]
+    runs[0].episodes[0]["thf_integral"] = 100.0    # a 100x span
+    board = leaderboard(runs, "fixed 0.4")
+    written, skipped = plot_columns(runs, board, "oracle", tmp_path)
+    # No violation anywhere: no empty figure.
+    assert skipped == ["violations"]
+    assert not (tmp_path / "bench_violations.png").exists()
+    assert (tmp_path / "bench_thf_N_s.png").is_file()
+    assert set(written) == {name for name, _ in
+                            (*leaderboard_module.METRICS,
+                             *leaderboard_module.RATIOS)} - {"violations"}
+    import matplotlib.pyplot as plt
+    scales = {}
+    close = plt.close
+
+    def remember(figure):
+        scales[figure.axes[0].get_title()] = figure.axes[0].get_xscale()
+        close(figure)
+    monkeypatch.setattr(plt, "close", remember)
+    plot_column(runs, board, "thf_integral", "THF (N s)", "oracle",
+                tmp_path / "thf.png")
+    plot_column(runs, board, "ratio_to_best_fixed", "OES / best fixed",
+                "oracle", tmp_path / "ratio.png")
+    # Log axes for ratios only, however wide the values' span.
+    assert scales == {"THF (N s), lower is better": "linear",
+                      "OES / best fixed, lower is better": "log"}

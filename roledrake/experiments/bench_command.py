@@ -132,10 +132,19 @@ def bench_command(preset_name: str, allocators: Sequence[str],
              "leaderboard.md": _page(table, timed, command)}
     for name, text in files.items():
         print(f"  {name}: {atomic_write_text(out / name, text)}")
-    from roledrake.experiments.bench_figures import plot_columns
+    from roledrake.experiments.bench_figures import figure_name, plot_columns
     images = out if docs is None else docs / "images"
-    for path in plot_columns(result.runs, board, label, images).values():
+    written, skipped = plot_columns(result.runs, board, label, images)
+    for path in written.values():
         print(f"  figure: {path}")
+    for quantity in skipped:
+        # The name is this command's own; an earlier one would be stale.
+        stale = images / figure_name(quantity)
+        removed = stale.is_file()
+        if removed:
+            stale.unlink()
+        print(f"  figure skipped: {figure_name(quantity)} (every value is "
+              f"0){'; removed the earlier one' if removed else ''}")
     if docs is not None:
         page = docs / "leaderboard.md"
         atomic_write_text(page, files["leaderboard.md"])

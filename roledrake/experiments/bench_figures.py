@@ -1,23 +1,28 @@
 """One figure per leaderboard column (docs/bench.md): each allocator's
-mean (geometric for the ratios, on a log axis) with its 95 % CI, over its
-units' values coloured by stratum."""
+mean (geometric for the ratios, on a log axis; every other quantity on a
+linear one) with its 95 % CI, over its units' values coloured by stratum.
+A column whose every value is 0 (no boundary violation anywhere) gets no
+figure."""
 
 from __future__ import annotations
 
 import io
 from pathlib import Path
-from typing import Dict, List, Sequence
+from typing import Dict, List, Sequence, Tuple
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import FuncFormatter  # noqa: E402
 import numpy as np  # noqa: E402
 
 from roledrake.experiments.bench import ORACLE, BenchRun  # noqa: E402
 from roledrake.experiments.leaderboard import (METRICS, RATIOS,  # noqa: E402
                                                Leaderboard, unit_means)
 from roledrake.io import atomic_write_bytes  # noqa: E402
+from roledrake.plots import plain_axis  # noqa: E402
+from roledrake.results import column  # noqa: E402
 
 
 def _unit_values(runs: Sequence[BenchRun], board: Leaderboard,
@@ -66,29 +71,53 @@ def plot_column(runs: Sequence[BenchRun], board: Leaderboard,
                         label="mean, 95 % CI" if row == rows[0] else None)
     if quantity in dict(RATIOS):
         ax.axvline(1.0, color="0.4", linestyle="--", linewidth=1)
-    finite = np.array([v for by_stratum in values.values()
-                       for points in by_stratum.values() for v in points
-                       if np.isfinite(v) and v > 0])
     # Ratios on a log scale (their intervals are symmetric there).
-    if quantity in dict(RATIOS) or (finite.size
-                                    and finite.max() > 30 * finite.min()):
+    if quantity in dict(RATIOS):
         ax.set_xscale("log")
+        plain = FuncFormatter(lambda value, _: f"{value:g}")
+        ax.xaxis.set_major_formatter(plain)
+        ax.xaxis.set_minor_formatter(plain)
+    else:
+        plain_axis(ax.xaxis)
     ax.set_yticks(rows, [oracle_label if name == ORACLE else name
                          for name in order])
     ax.set_xlabel(label + " per unit (held-out operator, seed)")
     ax.grid(axis="x", alpha=0.3)
     ax.legend(fontsize=7, loc="best")
-    ax.set_title(f"Bench: {label}")
+    ax.set_title(f"{label}, lower is better")
     buffer = io.BytesIO()
     figure.savefig(buffer, format="png", dpi=110)
     plt.close(figure)
     return atomic_write_bytes(path, buffer.getvalue())
 
 
+def all_zero(runs: Sequence[BenchRun], board: Leaderboard,
+             quantity: str) -> bool:
+    """Every unit's value of ``quantity`` is 0: its figure would be
+    empty."""
+    values = [v for by_stratum in _unit_values(runs, board,
+                                               quantity).values()
+              for points in by_stratum.values() for v in points]
+    return bool(values) and all(v == 0 for v in values)
+
+
+def figure_name(quantity: str) -> str:
+    """``bench_<quantity>.png``, the quantity by its unit-carrying name."""
+    return f"bench_{column(quantity)}.png"
+
+
 def plot_columns(runs: Sequence[BenchRun], board: Leaderboard,
-                 oracle_label: str, folder: Path) -> Dict[str, Path]:
-    """Every column's figure as ``folder/bench_<quantity>.png``."""
-    return {quantity: plot_column(runs, board, quantity, label,
-                                  oracle_label,
-                                  folder / f"bench_{quantity}.png")
-            for quantity, label in (*METRICS, *RATIOS)}
+                 oracle_label: str, folder: Path
+                 ) -> Tuple[Dict[str, Path], List[str]]:
+    """Every column's figure as ``folder/``:func:`figure_name`, but for
+    the columns whose every value is 0 (:func:`all_zero`); returns the
+    figures written by quantity, and the quantities skipped."""
+    written, skipped = {}, []
+    for quantity, label in (*METRICS, *RATIOS):
+        if all_zero(runs, board, quantity):
+            skipped.append(quantity)
+            continue
+        written[quantity] = plot_column(runs, board, quantity, label,
+                                        oracle_label,
+                                        folder / figure_name(quantity))
+    return written, skipped

@@ -130,17 +130,18 @@ def bench_command(preset_name: str, allocators: Sequence[str],
              "leaderboard.csv": leaderboard_csv(board),
              "times.csv": timing_table(result),
              "leaderboard.md": _page(table, timed, command)}
-    from roledrake.experiments.bench_figures import plot_columns
+    from roledrake.experiments.bench_figures import figure_name, plot_columns
     # The tables and figures go to a staging folder and replace the
     # previous bench in ``out`` as one set (roledrake.io.ResultSet): an
     # interrupt or error while they are written leaves the previous
-    # bench whole, never a mix of two.
+    # bench whole, never a mix of two. A figure skipped now (every value
+    # 0) that an earlier bench wrote goes with the rest of that bench.
     result_set = ResultSet(out)
     with result_set as staging:
         for name, text in files.items():
             atomic_write_text(staging / name, text)
-        figures = (plot_columns(result.runs, board, label, staging)
-                   if docs is None else {})
+        figures, skipped = (plot_columns(result.runs, board, label, staging)
+                            if docs is None else ({}, []))
     for name in files:
         print(f"  {name}: {out / name}")
     for path in figures.values():
@@ -149,9 +150,14 @@ def bench_command(preset_name: str, allocators: Sequence[str],
         print(f"  removed from an earlier bench in {out}: "
               + ", ".join(path.name for path in result_set.removed))
     if docs is not None:
-        for path in plot_columns(result.runs, board, label,
-                                 docs / "images").values():
+        figures, skipped = plot_columns(result.runs, board, label,
+                                        docs / "images")
+        for path in figures.values():
             print(f"  figure: {path}")
+    for quantity in skipped:
+        print(f"  figure skipped: {figure_name(quantity)} (every value is "
+              f"0)")
+    if docs is not None:
         page = docs / "leaderboard.md"
         atomic_write_text(page, files["leaderboard.md"])
         print(f"  leaderboard: {page}")

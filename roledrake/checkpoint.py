@@ -39,8 +39,9 @@ from typing import Dict, Iterator, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from roledrake.config import (TASKS, AllocatorKind, ConfigError, Scenario,
-                              allocator_kind, dump_scenario, load_scenario,
+from roledrake.config import (TASKS, ActionForm, AllocatorKind, ConfigError,
+                              Scenario, allocator_kind, dump_scenario,
+                              load_scenario,
                               load_scenario_text, scenario_fields)
 from roledrake.config.validation import MAX_Q_ENTRIES
 from roledrake.io import atomic_write_bytes
@@ -88,8 +89,12 @@ def q_table_shape(scenario: Scenario) -> Optional[Tuple[int, int]]:
         return None
     signals = sum(field.name.endswith("_range")
                   for field in dataclasses.fields(scenario.fuzzy))
-    return (scenario.fuzzy.sets_per_signal ** signals,
-            len(scenario.learning.actions))
+    states = scenario.fuzzy.sets_per_signal ** signals
+    if (allocator_kind(scenario) == AllocatorKind.Q_LEARNING
+            and scenario.learning.action_form == ActionForm.DELTA):
+        # One row per fuzzy state and current role; three moves.
+        return (states * len(scenario.learning.actions), 3)
+    return (states, len(scenario.learning.actions))
 
 
 def encode(state: RunState) -> bytes:

@@ -109,6 +109,7 @@ def valid_scenarios(draw):
     learning.exploration = draw(st.sampled_from(["greedy",
                                                  "epsilon_greedy"]))
     learning.epsilon = draw(_floats(0.0, 1.0))
+    learning.action_form = draw(st.sampled_from(["absolute", "delta"]))
     metrics = scenario.metrics
     metrics.w1, metrics.w2 = w1, 1.0 - w1
     metrics.force_scale = draw(_floats(0.01, 1000.0))
@@ -151,7 +152,7 @@ _FRACTIONS = ["learning.discount", "learning.epsilon"]
 _CHOICES = ["operator.variant", "admittance.role_law",
             "admittance.literal_robot_force", "admittance.role_transition",
             "learning.update_rule", "learning.exploration", "learning.mode",
-            "metrics.jerk_signal"]
+            "learning.action_form", "metrics.jerk_signal"]
 
 MUTATIONS = {}
 for _name in _POSITIVE:

@@ -44,6 +44,18 @@ class LearningMode(Choice):
     SCHEDULE = "schedule"
 
 
+class ActionForm(Choice):
+    """``learning.action_form``: what an action of the paper's learner
+    (``allocator.kind: q_learning``) sets."""
+
+    # The paper's: action a sets alpha_1 = learning.actions[a].
+    ABSOLUTE = "absolute"
+    # Delta-alpha: one step down the sorted learning.actions, keep, one
+    # step up, with the current role folded into the state (states x
+    # roles rows), so alpha_1 cannot jump.
+    DELTA = "delta"
+
+
 class AllocatorAlgorithm(Choice):
     """``learning.algorithm``: the role allocator."""
 
@@ -72,6 +84,8 @@ class LearningConfig:
     # alpha_1 per task phase (TASK_PHASES order) in mode ``schedule``.
     schedule: List[float] = _list(0.4, 0.4, 0.4)
     algorithm: str = AllocatorAlgorithm.CRISP.value
+    # What an action of the paper's learner (q_learning) sets.
+    action_form: str = ActionForm.ABSOLUTE.value
 
 
 class AllocatorKind(Choice):

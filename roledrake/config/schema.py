@@ -17,7 +17,8 @@ from typing import Dict, List, Union
 # The sections that live in their own modules, re-exported: this module
 # is the whole YAML format.
 from roledrake.config.allocator_schema import (  # noqa: F401 (re-exported)
-    FACTORY_PATTERN, AllocatorAlgorithm, AllocatorConfig, AllocatorKind,
+    FACTORY_PATTERN, ActionForm, AllocatorAlgorithm, AllocatorConfig,
+    AllocatorKind,
     Exploration, ForceAdaptationConfig, LearningConfig, LearningMode,
     OscillationGuardConfig, RoleLearnerConfig, UpdateRule,
     VariableDampingConfig, ZoneBanditConfig)

@@ -15,7 +15,8 @@ from roledrake.config.ranges import (  # noqa: F401 (re-exported)
 from roledrake.config.schema import (ARM_MODEL_URL, FACTORY_PATTERN,
                                      FEATURE_NAMES, MAX_FILTER_ORDER,
                                      MIN_HUMAN_ROLE, TASK_PHASES,
-                                     AllocatorAlgorithm, AllocatorKind,
+                                     ActionForm, AllocatorAlgorithm,
+                                     AllocatorKind,
                                      ArmIkMethod, ArmTaskConfig, ConfigError,
                                      Exploration, FilterKind, FuzzyConfig,
                                      JerkSignal,
@@ -300,6 +301,8 @@ def _validate_learning(scenario: Scenario) -> None:
             "learning.exploration")
     _choice(learning.algorithm, AllocatorAlgorithm.values(),
             "learning.algorithm")
+    _choice(learning.action_form, ActionForm.values(),
+            "learning.action_form")
 
 
 def _validate_allocator(scenario: Scenario) -> None:
@@ -454,6 +457,8 @@ def validate(scenario: Scenario) -> None:
     _validate_sensing(scenario.sensing, scenario.time_step)
     entries = (scenario.fuzzy.sets_per_signal ** len(FEATURE_NAMES)
                * len(scenario.learning.actions))
+    if scenario.learning.action_form == ActionForm.DELTA:
+        entries *= 3  # one row per state and role, three moves
     _require(entries <= MAX_Q_ENTRIES, "learning.actions",
              f"with fuzzy.sets_per_signal {scenario.fuzzy.sets_per_signal} "
              f"the Q-table would hold {entries} values; at most "

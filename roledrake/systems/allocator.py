@@ -16,15 +16,19 @@ from typing import Optional
 import numpy as np
 from pydrake.systems.framework import BasicVector, EventStatus, LeafSystem
 
-from roledrake.config import (MIN_HUMAN_ROLE, Exploration, LearningConfig,
-                              LearningMode, UpdateRule)
+from roledrake.config import (MIN_HUMAN_ROLE, ActionForm, Exploration,
+                              LearningConfig, LearningMode, UpdateRule)
 
 # The episode bookkeeping both allocators share, at the head of their
 # episode state: whether a first step has been taken, the cost at the last
 # step, the current role; each allocator's own entries follow from _OWN.
 _STARTED, _LAST_COST, _ROLE, _OWN = range(4)
-# The crisp allocator's own entries.
-_LAST_STATE, _LAST_ACTION = range(_OWN, _OWN + 2)
+# The crisp allocator's own entries (with Delta-alpha actions, then the
+# index of the current role in the sorted roles).
+_LAST_STATE, _LAST_ACTION, _ROLE_INDEX = range(_OWN, _OWN + 3)
+# Delta-alpha actions: the role index moves by MOVES[a].
+MOVES = (-1, 0, 1)
+_KEEP = MOVES.index(0)
 
 
 def choose_action(q_row: np.ndarray, u_explore: float, u_pick: float,
@@ -173,18 +177,43 @@ class QLearningRoleAllocator(TabularRoleAllocator):
     Output ports:
         alpha: the human's role alpha_1 (1).
 
+    With ``learning.action_form: delta`` an action moves alpha_1 one
+    step down the sorted actions, keeps it or moves it one step up, and
+    the Q-table has one row per fuzzy state and current role (row
+    s x roles + role index) and three columns; the default ``absolute``
+    is the paper's.
+
     Args:
-        config: actions, learning rate, discount, rules and mode.
+        config: actions, learning rate, discount, rules, action form and
+            mode.
         num_states: size of the fuzzy state space (625 in the paper).
     """
 
     def __init__(self, config: LearningConfig, num_states: int):
-        super().__init__(config, num_states)
+        self._delta = (ActionForm.parse(config.action_form,
+                                        "learning.action_form")
+                       is ActionForm.DELTA)
+        self._fuzzy_states = num_states
+        self._roles = np.sort(np.asarray(config.actions, dtype=float))
+        if self._delta:
+            # One row per fuzzy state and current role (row s * roles +
+            # role index), one column per move.
+            super().__init__(config, num_states * self._roles.size,
+                             num_columns=len(MOVES))
+        else:
+            super().__init__(config, num_states)
         self._state_in = self.DeclareVectorInputPort("fuzzy_state", 1)
         self._cost_in = self.DeclareVectorInputPort("cost", 1)
         self._uniform_in = self.DeclareVectorInputPort("uniform", 2)
-        # After the shared entries: last state, last action.
-        self._declare_episode(np.array([0.0, self._initial_action]))
+        if self._delta:
+            # After the shared entries: last state, last action (keep),
+            # the current role's index in the sorted roles.
+            start = int(np.flatnonzero(np.isclose(self._roles,
+                                                  self._initial_role))[0])
+            self._declare_episode(np.array([0.0, _KEEP, start]))
+        else:
+            # After the shared entries: last state, last action.
+            self._declare_episode(np.array([0.0, self._initial_action]))
 
     def _step(self, context, discrete_state):
         episode = context.get_discrete_state(self._episode).get_value().copy()
@@ -197,11 +226,14 @@ class QLearningRoleAllocator(TabularRoleAllocator):
                 return self._refuse(context, f"non-finite: role_allocator."
                                              f"{port}")
         s_next = int(round(observed))
-        if not 0 <= s_next < self.num_states:
+        if not 0 <= s_next < self._fuzzy_states:
             return self._refuse(context, f"invalid: role_allocator."
                                          f"fuzzy_state = "
                                          f"{observed} outside 0..."
-                                         f"{self.num_states - 1}")
+                                         f"{self._fuzzy_states - 1}")
+        if self._delta:
+            return self._delta_step(context, discrete_state, episode,
+                                    s_next, cost, uniform)
         if episode[_STARTED] < 0.5:
             # First step: s0 observed, the initial role a0 already acts.
             episode[_LAST_STATE], episode[_STARTED] = s_next, 1.0
@@ -225,5 +257,40 @@ class QLearningRoleAllocator(TabularRoleAllocator):
                 return refused
         episode[_LAST_STATE], episode[_LAST_ACTION] = s_next, a_next
         episode[_LAST_COST], episode[_ROLE] = cost, self._actions[a_next]
+        discrete_state.set_value(self._episode, episode)
+        return None
+
+    def _delta_step(self, context, discrete_state, episode: np.ndarray,
+                    fuzzy_state: int, cost: float, uniform: np.ndarray):
+        """A step with Delta-alpha actions: the state is (fuzzy state,
+        current role), the action moves the role index by MOVES[a]
+        (clipped to the sorted roles); reward and update as the paper's."""
+        role_index = int(episode[_ROLE_INDEX])
+        s_next = fuzzy_state * self._roles.size + role_index
+        if episode[_STARTED] < 0.5:
+            # First step: s0 observed, the initial role acts ("keep").
+            episode[_LAST_STATE], episode[_STARTED] = s_next, 1.0
+            episode[_LAST_COST] = cost
+            discrete_state.set_value(self._episode, episode)
+            return None
+        columns = len(MOVES)
+        q = context.get_discrete_state(self._q).get_value()
+        q_next = q[s_next * columns:(s_next + 1) * columns]
+        u_explore, u_pick = uniform
+        a_next = choose_action(q_next, u_explore, u_pick, self._epsilon)
+        if self._mode is LearningMode.LEARN:
+            reward = -(cost - episode[_LAST_COST])
+            s, a = int(episode[_LAST_STATE]), int(episode[_LAST_ACTION])
+            refused = self._learn_entry(
+                context, discrete_state, q, s * columns + a, reward,
+                self._config.discount, self._config.learning_rate, q_next,
+                a_next)
+            if refused is not None:
+                return refused
+        role_index = min(max(role_index + MOVES[a_next], 0),
+                         self._roles.size - 1)
+        episode[_LAST_STATE], episode[_LAST_ACTION] = s_next, a_next
+        episode[_LAST_COST], episode[_ROLE] = cost, self._roles[role_index]
+        episode[_ROLE_INDEX] = role_index
         discrete_state.set_value(self._episode, episode)
         return None

@@ -72,6 +72,8 @@ class BenchPreset:
         guarded: kinds of ``allocators`` that also run inside the
             oscillation guard (``allocator.oscillation_guard``, after
             Dimeas & Aspragathos 2016), as the entry "<kind> + guard".
+        variants: named entries that train like a learner (board name,
+            overrides), e.g. :data:`PAPER_ABLATION`.
     """
 
     task: str
@@ -88,6 +90,7 @@ class BenchPreset:
     time_limit: Optional[float] = None
     per_axis: Tuple[str, ...] = ()
     guarded: Tuple[str, ...] = ()
+    variants: Tuple[Tuple[str, Tuple[str, ...]], ...] = ()
 
     def training_population(self) -> List[Operator]:
         return population(self.strata, 0, self.train_operators)
@@ -97,6 +100,20 @@ class BenchPreset:
 
 
 _ROLES = (0.1, 0.2, 0.4, 0.6, 0.8, 1.0)
+# The paper's learner, ablated (docs/allocators.md, "The paper's method,
+# ablated"): each row adds one change to the one before it.
+_SMOOTH = ("allocator.kind=q_learning",
+           # Low-pass filtered alpha_1, tau = 0.5 s: the lowest greedy OES
+           # of the measured role transitions (training seeds only).
+           "admittance.role_transition=first_order",
+           "admittance.role_time_constant=0.5")
+# 0.99 per 10 ms learning period: a horizon 1 / (1 - 0.99) of 100 periods,
+# 1 s (the paper's 0.9 is 10 periods, 0.1 s).
+_HORIZON = (*_SMOOTH, "learning.discount=0.99")
+_DELTA = (*_HORIZON, "learning.action_form=delta")
+PAPER_ABLATION = (("q_learning + smooth", _SMOOTH),
+                  ("q_learning + smooth + 1 s horizon", _HORIZON),
+                  ("q_learning + smooth + 1 s horizon + delta", _DELTA))
 BENCH_PRESETS = {
     # Seconds, for tests.
     "tiny": BenchPreset(
@@ -115,7 +132,7 @@ BENCH_PRESETS = {
         train_seeds=(0,), train_episodes=3, eval_seeds=(100,),
         eval_episodes=2,
         oracle=dataclasses.replace(ORACLE_SIZES["one_dof"], test_seeds=()),
-        guarded=(AllocatorKind.Q_LEARNING.value,)),
+        guarded=(AllocatorKind.Q_LEARNING.value,), variants=PAPER_ABLATION),
     # For a Dask cluster (docs/bench.md: its estimated cost).
     "full": BenchPreset(
         task="one_dof", allocators=BUILT_IN, fixed_roles=_ROLES,
@@ -178,6 +195,8 @@ def entries(preset: BenchPreset) -> Dict[str, Entry]:
             (f"allocator.kind={kind}",
              "allocator.oscillation_guard.enabled=true"),
             found[kind].learns)
+    for name, overrides in preset.variants:
+        found[name] = Entry(tuple(overrides), True)
     return found
 
 

@@ -156,10 +156,10 @@ def build_parser() -> argparse.ArgumentParser:
         "reproduce", help="rerun the paper's six claims (Figs. 8-13)",
         description="Runs a preset of seeds x operator variants and writes "
                     "the figures, their CSVs and the claims table "
-                    "(docs/reproduction.md). default: about 15 min on 2 "
-                    "idle cores (at its 15 min budget; see \"Time\" "
-                    "there); sensitivity: longer; full: hours; tiny: "
-                    "under a minute, for tests.")
+                    "(docs/reproduction.md, \"Time\": the measured "
+                    "times). default: its oracles' searches are kept and "
+                    "read back by the next run; sensitivity: longer; "
+                    "full: hours; tiny: under a minute, for tests.")
     reproduce.add_argument("--preset", default="default",
                            choices=("tiny", "default", "sensitivity",
                                     "full"))
@@ -191,9 +191,11 @@ def build_parser() -> argparse.ArgumentParser:
                     "seeds, prints the leaderboard and its headline, and "
                     "writes runs.csv, leaderboard.csv, times.csv, "
                     "leaderboard.md and bench_*.png (docs/bench.md). "
-                    "tiny: seconds, for tests; default: under 15 min on 2 "
-                    "cores; --full: for a Dask cluster (--scheduler), see "
-                    "its cost with --full --estimate.")
+                    "tiny: seconds, for tests; default: see docs/bench.md "
+                    "for its measured time, with the oracle's search and "
+                    "with its result file read back; --full: for a Dask "
+                    "cluster (--scheduler), see its cost with --full "
+                    "--estimate.")
     bench.add_argument("--preset", default="default",
                        choices=("tiny", "default", "full", "arm"))
     bench.add_argument("--full", dest="preset", action="store_const",

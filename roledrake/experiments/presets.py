@@ -168,10 +168,9 @@ PRESETS = {
         sensitivity_seeds=(0, 1), time_limit=1.5,
         oracle={"one_dof": OracleSize(OracleSearch.EXHAUSTIVE, (0,),
                                       (100, 101), actions=(0.2, 0.4))}),
-    # Under 15 minutes on 2 idle cores. One installation per fixed-role
-    # and greedy run (claim 5 pairs them with the learned policy's by
-    # operator, seed and installation); with two the preset ran at its
-    # budget, 14.6-16.1 min (docs/reproduction.md, "Time").
+    # One installation per fixed-role and greedy run (claim 5 pairs them
+    # with the learned policy's by operator, seed and installation); its
+    # measured time: docs/reproduction.md, "Time".
     "default": Preset(
         name="default", episodes=30, eval_episodes=1,
         seeds={"arm": (0, 1), "one_dof": (0, 1)},

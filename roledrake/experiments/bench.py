@@ -124,11 +124,11 @@ BENCH_PRESETS = {
         oracle=OracleSize(OracleSearch.EXHAUSTIVE, (0,), (),
                           actions=(0.4, 0.8)),
         time_limit=1.0),
-    # 12 independent held-out operators; docs/bench.md has the measured
+    # 20 independent held-out operators; docs/bench.md has the measured
     # time, with the oracle's search and with its result file reused.
     "default": BenchPreset(
         task="one_dof", allocators=BUILT_IN, fixed_roles=_ROLES,
-        strata=STRATA, train_operators=2, eval_operators=3,
+        strata=STRATA, train_operators=2, eval_operators=5,
         train_seeds=(0,), train_episodes=3, eval_seeds=(100,),
         eval_episodes=2,
         oracle=dataclasses.replace(ORACLE_SIZES["one_dof"], test_seeds=()),
@@ -143,13 +143,15 @@ BENCH_PRESETS = {
                           episodes=2),
         guarded=(AllocatorKind.Q_LEARNING.value,)),
     # The arm, where the adaptive allocators also run one role per axis
-    # (transport and insertion directions); no learner, so no training.
+    # (transport and insertion directions), beside the zone bandit (the
+    # paper's learners refuse per_axis and are not on it).
     "arm": BenchPreset(
         task="arm", allocators=(AllocatorKind.FORCE_ADAPTATION.value,
-                                AllocatorKind.VARIABLE_DAMPING.value),
+                                AllocatorKind.VARIABLE_DAMPING.value,
+                                AllocatorKind.ZONE_BANDIT.value),
         fixed_roles=(0.2, 0.4, 0.6, 1.0), strata=("nominal", "aggressive"),
-        train_operators=0, eval_operators=2, train_seeds=(), train_episodes=1,
-        eval_seeds=(100,), eval_episodes=1,
+        train_operators=2, eval_operators=3, train_seeds=(0,),
+        train_episodes=3, eval_seeds=(100,), eval_episodes=1,
         oracle=dataclasses.replace(ORACLE_SIZES["arm"], test_seeds=()),
         per_axis=(AllocatorKind.FORCE_ADAPTATION.value,
                   AllocatorKind.VARIABLE_DAMPING.value)),

@@ -33,6 +33,8 @@ from roledrake.systems import (AdmittanceController, CooperationFeatures,
                                HumanForceModel)
 from roledrake.systems.contract import LOOP_SIGNALS
 from roledrake.systems.human import resolve_variant
+from roledrake.systems.intent import (IntentMode, IntentPlanner, LiveInput,
+                                      MeshcatIntent, intent_scale)
 from roledrake.systems.operator_noise import PhysiologicalForce
 from roledrake.systems.registry import make_allocator
 from roledrake.systems.sensing import ForceSensing, is_ideal
@@ -80,11 +82,13 @@ class CooperationDiagram:
     metrics: CooperationMetrics
     logs: Dict[str, VectorLogSink]
     visualizer: Optional[RunVisualizer] = None
+    intent: Optional[MeshcatIntent] = None  # roledrake live only
 
 
 def add_human(builder: DiagramBuilder, scenario: Scenario,
               station: Station, geometry: TaskGeometry,
-              implementation: type = HumanForceModel) -> HumanForceModel:
+              implementation: type = HumanForceModel,
+              planner: Optional[System] = None) -> HumanForceModel:
     """Adds the simulated operator (an ``implementation`` instance), its
     noise source, and applies its force to the panel: as a vector into
     ``station.task_force_input`` where the station has one (1-DOF; the
@@ -94,7 +98,10 @@ def add_human(builder: DiagramBuilder, scenario: Scenario,
     The physiological operator's noise input is only its aim scatter, read
     once per planning period: its source is sampled at that period, so a
     seed draws the same aims at every time step (the previous reading's
-    source, which also feeds its per-tick force noise, runs every tick)."""
+    source, which also feeds its per-tick force noise, runs every tick).
+
+    ``planner`` replaces the operator's planner (see
+    :class:`~roledrake.systems.human.HumanForceModel`)."""
     period = scenario.learning.period
     direct = station.task_force_input is not None
     human = builder.AddNamedSystem("human", implementation(
@@ -102,7 +109,8 @@ def add_human(builder: DiagramBuilder, scenario: Scenario,
         panel_body_index=None if direct else station.panel_body.index(),
         p_BP=station.p_BP,
         force_axes=station.task_axes, admittance=scenario.admittance,
-        plan_period=period))
+        plan_period=period, **({} if planner is None
+                                else {"planner": planner})))
     physiological = scenario.operator.noise_model == NoiseModel.PHYSIOLOGICAL
     noise = builder.AddNamedSystem("human_noise", RandomSource(
         RandomDistribution.kGaussian, human.GetInputPort("noise").size(),
@@ -292,9 +300,30 @@ def add_metrics(builder: DiagramBuilder, scenario: Scenario,
     return metrics
 
 
+def add_live_input(builder: DiagramBuilder, scenario: Scenario,
+                   geometry: TaskGeometry, live: LiveInput):
+    """The person's intent in place of the operator's plan: returns the
+    planner to give :func:`add_human` and a function that adds the
+    browser's input and connects it to the operator, once added."""
+    operator = resolve_variant(scenario.operator)
+    mode = IntentMode(live.mode)
+    period = scenario.learning.period
+    planner = IntentPlanner(operator, geometry, period,
+                            operator.pace_adaptation, mode)
+
+    def connect(human):
+        step, full = intent_scale(mode, operator)
+        source = builder.AddNamedSystem("intent", MeshcatIntent(
+            live.meshcat, period, live.source, step, full))
+        builder.Connect(source.get_output_port(),
+                        human.GetInputPort("intent"))
+        return source
+    return planner, connect
+
+
 def make_diagram(scenario: Scenario, meshcat: Optional[Meshcat] = None,
-                 systems: Optional[DiagramSystems] = None
-                 ) -> CooperationDiagram:
+                 systems: Optional[DiagramSystems] = None,
+                 live: Optional[LiveInput] = None) -> CooperationDiagram:
     """Builds the whole role-allocation loop for ``scenario``.
 
     Args:
@@ -303,6 +332,8 @@ def make_diagram(scenario: Scenario, meshcat: Optional[Meshcat] = None,
             there (see :mod:`roledrake.visualization`).
         systems: the classes of the 1 kHz systems (default: the optimised
             ones of :class:`DiagramSystems`).
+        live: a person's input in place of the operator's plan
+            (``roledrake live``; :mod:`roledrake.systems.intent`).
     """
     if systems is None:
         systems = DiagramSystems()
@@ -310,7 +341,13 @@ def make_diagram(scenario: Scenario, meshcat: Optional[Meshcat] = None,
     geometry = TaskGeometry(scenario.task)
     station = add_station(builder, scenario.task, scenario.time_step,
                           panel_sensor=systems.panel_sensor)
-    human = add_human(builder, scenario, station, geometry, systems.human)
+    planner = connect_live = None
+    if live is not None:
+        planner, connect_live = add_live_input(builder, scenario, geometry,
+                                               live)
+    human = add_human(builder, scenario, station, geometry, systems.human,
+                      planner)
+    intent = connect_live(human) if connect_live is not None else None
     f_h = human.GetOutputPort("f_h")
     # The controller, the features and THF see the force as sensed.
     f_sensed = add_sensing(builder, scenario, station, f_h)
@@ -366,4 +403,4 @@ def make_diagram(scenario: Scenario, meshcat: Optional[Meshcat] = None,
         station=station, human=human, admittance=admittance,
         features=parts.features, encoder=parts.encoder,
         allocator=parts.allocator, metrics=metrics, logs=logs,
-        visualizer=visualizer)
+        visualizer=visualizer, intent=intent)

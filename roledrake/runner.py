@@ -46,6 +46,7 @@ from roledrake.diagram import (LOG_PERIOD, CooperationDiagram,
                                DiagramSystems, make_diagram)
 from roledrake.oscillation import oscillation_index
 from roledrake.results import EpisodeResult
+from roledrake.systems.intent import LiveInput
 from roledrake.systems.contract import LearningAllocator, role_problem
 from roledrake.systems.metrics import REACHED, TICKS, TOTAL_NAMES
 from roledrake.watch import NonFiniteWatch
@@ -122,15 +123,20 @@ class EpisodeRunner:
             learn nothing take only an empty array.
         systems: optional classes of the 1 kHz systems (see
             :func:`~roledrake.diagram.make_diagram`).
+        live: a person's input in place of the operator's plan (see
+            :func:`~roledrake.diagram.make_diagram`).
     """
 
     def __init__(self, scenario: Scenario, meshcat: Optional[Meshcat] = None,
                  q_table: Optional[np.ndarray] = None,
-                 systems: Optional[DiagramSystems] = None):
+                 systems: Optional[DiagramSystems] = None,
+                 live: Optional[LiveInput] = None):
         self.scenario = scenario
         self.meshcat = meshcat
-        self.system: CooperationDiagram = make_diagram(scenario, meshcat,
-                                                       systems)
+        self._live = live is not None
+        self.system: CooperationDiagram = make_diagram(
+            scenario, meshcat, systems,
+            **({} if live is None else {"live": live}))
         self.simulator = Simulator(self.system.diagram)
         root = self.simulator.get_mutable_context()
         self._metrics_context = self.system.metrics.GetMyContextFromRoot(root)
@@ -282,7 +288,8 @@ class EpisodeRunner:
         if record:
             if visualizer is None:
                 raise ValueError("record=True needs a runner with meshcat")
-            visualizer.start_recording()
+            visualizer.start_recording(**(
+                {"live": True} if self._live else {}))
         self._episode, self._status, self._recording = episode, None, record
         self._starts += 1
         self._watched_tick = -1  # the checks also run at initialization

@@ -306,6 +306,10 @@ class HumanForceModel(Diagram):
         admittance: the controller whose feel sets the pace (needed with
             ``pace_adaptation``).
         plan_period: planning period (s), a whole number of ticks.
+        planner: a system in place of the :class:`OperatorPlanner` (e.g.
+            :class:`~roledrake.systems.intent.IntentPlanner`) with its
+            ports; its ``panel_state`` input, if any, reads the panel
+            state and its ``intent`` input is exported as ``intent``.
     """
 
     def __init__(self, operator: OperatorConfig, geometry: TaskGeometry,
@@ -314,7 +318,8 @@ class HumanForceModel(Diagram):
                  p_BP: Optional[np.ndarray] = None,
                  force_axes: Optional[np.ndarray] = None,
                  admittance: Optional[AdmittanceConfig] = None,
-                 plan_period: float = PLAN_PERIOD):
+                 plan_period: float = PLAN_PERIOD,
+                 planner: Optional[LeafSystem] = None):
         super().__init__()
         op = resolve_variant(operator)
         n = geometry.dim
@@ -335,8 +340,11 @@ class HumanForceModel(Diagram):
         builder.Connect(tick.get_output_port(), split.get_input_port())
         outputs = {name: split.get_output_port(index)
                    for index, name in enumerate(layout.output)}
-        planner = builder.AddNamedSystem("planner", OperatorPlanner(
-            op, geometry, plan_period, op.pace_adaptation))
+        custom = planner is not None
+        if planner is None:
+            planner = OperatorPlanner(op, geometry, plan_period,
+                                      op.pace_adaptation)
+        planner = builder.AddNamedSystem("planner", planner)
         self._planner = planner
         builder.Connect(planner.GetOutputPort("plan"),
                         joined.get_input_port(1))
@@ -356,6 +364,11 @@ class HumanForceModel(Diagram):
         builder.Connect(perceived, planner.GetInputPort("perceived"))
 
         builder.ExportInput(joined.get_input_port(0), "panel_state")
+        if custom and planner.HasInputPort("panel_state"):
+            builder.ConnectInput("panel_state",
+                                 planner.GetInputPort("panel_state"))
+        if custom and planner.HasInputPort("intent"):
+            builder.ExportInput(planner.GetInputPort("intent"), "intent")
         if white:
             noise = builder.AddNamedSystem("noise_split",
                                            Demultiplexer([n, n]))

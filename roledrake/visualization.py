@@ -174,6 +174,7 @@ class RoleVisualizer(LeafSystem):
         self._alpha = self.DeclareVectorInputPort("alpha", 1)
         self._panel = self.DeclareVectorInputPort("panel_state", 2 * dim)
         self._recording = False
+        self._live = False
         self.samples = []
         # The handle: at the back face's -y edge, below P.
         self._p_PH = np.array([-0.1, -0.55, -HANDLE_BELOW_P])
@@ -206,15 +207,23 @@ class RoleVisualizer(LeafSystem):
                              RigidTransform(self._bar_position))
         self.DeclarePeriodicPublishEvent(publish_period, 0.0, self._publish)
 
-    def set_recording(self, recording: bool) -> None:
+    def set_recording(self, recording: bool, live: bool = False) -> None:
         """Whether publishes also go into the Meshcat animation (starting
-        a recording clears :attr:`samples`)."""
+        a recording clears :attr:`samples`); ``live``: while recording,
+        also draw in the live scene (``roledrake live``)."""
         if recording and not self._recording:
             self.samples = []
         self._recording = recording
+        self._live = live
 
     def _publish(self, context):
-        time = context.get_time() if self._recording else None
+        if self._recording and self._live:
+            self._draw(context, None)
+        self._draw(context, context.get_time() if self._recording else None)
+        if self._recording:
+            self.samples.append(self._last)
+
+    def _draw(self, context, time):
         f = self._axes @ self._f_h.Eval(context)
         p = self._axes @ self._panel.Eval(context)[:self._dim] + self._offset
         handle = p + self._p_PH
@@ -241,8 +250,7 @@ class RoleVisualizer(LeafSystem):
                              RigidTransform([0, 0, human]), time)
         meshcat.SetProperty(f"{ROOT}/alpha/robot", "scale", [1, 1, robot],
                             time)
-        if self._recording:
-            self.samples.append((time, alpha, magnitude))
+        self._last = (context.get_time(), alpha, magnitude)
 
 
 class RunVisualizer:
@@ -254,11 +262,12 @@ class RunVisualizer:
         self.scene = scene
         self.roles = roles
 
-    def start_recording(self) -> None:
-        """Starts a fresh animation (an earlier one is discarded)."""
+    def start_recording(self, live: bool = False) -> None:
+        """Starts a fresh animation (an earlier one is discarded);
+        ``live``: the live scene moves too (a person is watching)."""
         self.scene.DeleteRecording()
-        self.scene.StartRecording(set_transforms_while_recording=False)
-        self.roles.set_recording(True)
+        self.scene.StartRecording(set_transforms_while_recording=live)
+        self.roles.set_recording(True, live)
 
     def stop_recording(self) -> None:
         """Stops and publishes the animation, so it is in the HTML."""

@@ -269,14 +269,11 @@ def _run_claimed(args) -> int:
         _check_writable(args.checkpoint.parent, "checkpoint folder")
     _check_writable(args.out, "output folder")
     # Imported here so that `roledrake config` and `--help` stay quick.
-    from roledrake.plots import plot_episode, plot_learning_curve
     from roledrake.progress import Progress
     from roledrake.provenance import now, provenance
-    from roledrake.io import ResultSet
-    from roledrake.results import run_summary, summary_lines, write_results
+    from roledrake.results import run_summary, summary_lines, write_run_set
     from roledrake.runner import EpisodeRunner
-    from roledrake.task import TaskGeometry, phase_starts
-    from roledrake.visualization import save_recording, start_meshcat
+    from roledrake.visualization import start_meshcat
 
     started_at = now()
     meshcat = (start_meshcat(args.verbose) if scenario.visualization.record
@@ -323,31 +320,13 @@ def _run_claimed(args) -> int:
     # The files go to a staging folder and into args.out as one set
     # (roledrake.io.ResultSet): an error or a second Ctrl-C while they
     # are written leaves the folder's previous set as it was.
-    result_set = ResultSet(args.out)
-    with result_set as staging:
-        made = write_results(staging, scenario, results, runner.q_table,
-                             provenance(started_at, args.argv), partial,
-                             args.series)
-        reference, label = None, ""
-        if args.reference_episodes > 0 and not partial:
-            from roledrake.evaluate import best_fixed_role
-            role, reference = best_fixed_role(scenario,
-                                              args.reference_episodes)
-            label = (f"best fixed role, alpha_1 = {role:g} "
-                     f"({args.reference_episodes} installations)")
-        made["learning_curve"] = plot_learning_curve(
-            results, staging / "learning_curve.png", reference, label)
-        made["last_episode_plot"] = plot_episode(
-            results[-1], staging / "last_episode.png", phase_starts(
-                TaskGeometry(scenario.task), results[-1].series["time"],
-                results[-1].series["position"]))
-        recorded = scenario.visualization.record_episode % total
-        if meshcat is not None and recorded < len(results):
-            made["recording"] = save_recording(
-                meshcat, staging / "recording.html",
-                runner.system.visualizer.roles.samples)
-    files = {name: args.out / Path(path).name for name, path in made.items()}
-    removed = result_set.removed
+    recorded = scenario.visualization.record_episode % total
+    files, removed = write_run_set(
+        args.out, scenario, results, runner.q_table,
+        provenance(started_at, args.argv), partial, args.series,
+        args.reference_episodes,
+        meshcat if meshcat is not None and recorded < len(results) else None,
+        runner.system.visualizer)
     for line in summary_lines(run_summary(scenario, results, partial)):
         print(line)
     print(f"  wall time {time.perf_counter() - started:.1f} s")

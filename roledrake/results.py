@@ -350,6 +350,53 @@ def write_results(out_dir: Path, scenario: Scenario,
     return files
 
 
+def write_run_set(out: Path, scenario: Scenario,
+                  results: Sequence[EpisodeResult], q_table,
+                  provenance: Dict[str, object], partial: bool = False,
+                  series: Optional[bool] = None,
+                  reference_episodes: int = 0, meshcat=None,
+                  visualizer=None):
+    """The run folder ``roledrake run`` writes, as one set
+    (:class:`roledrake.io.ResultSet`: an error or a second Ctrl-C while the
+    files are written leaves the folder's previous set as it was): the
+    files of :func:`write_results`, the learning curve (with the best
+    fixed role of ``reference_episodes`` installations, if > 0, unless
+    ``partial``), the last episode's plot and, given ``meshcat``, its
+    animation as recording.html (with ``visualizer``'s overlay samples).
+
+    Returns:
+        (files written, by name, as paths in ``out``; the files of an
+        earlier set there that this one removed).
+    """
+    from roledrake.io import ResultSet
+    from roledrake.plots import plot_episode, plot_learning_curve
+    from roledrake.task import TaskGeometry, phase_starts
+    from roledrake.visualization import save_recording
+    out = Path(out)
+    result_set = ResultSet(out)
+    with result_set as staging:
+        made = write_results(staging, scenario, results, q_table,
+                             provenance, partial, series)
+        reference, label = None, ""
+        if reference_episodes > 0 and not partial:
+            from roledrake.evaluate import best_fixed_role
+            role, reference = best_fixed_role(scenario, reference_episodes)
+            label = (f"best fixed role, alpha_1 = {role:g} "
+                     f"({reference_episodes} installations)")
+        made["learning_curve"] = plot_learning_curve(
+            results, staging / "learning_curve.png", reference, label)
+        made["last_episode_plot"] = plot_episode(
+            results[-1], staging / "last_episode.png", phase_starts(
+                TaskGeometry(scenario.task), results[-1].series["time"],
+                results[-1].series["position"]))
+        if meshcat is not None:
+            made["recording"] = save_recording(
+                meshcat, staging / "recording.html",
+                visualizer.roles.samples if visualizer is not None else ())
+    files = {name: out / Path(path).name for name, path in made.items()}
+    return files, result_set.removed
+
+
 def summary_lines(summary: Dict[str, object]) -> List[str]:
     """The summary as the lines ``roledrake run`` and ``show`` print
     (missing figures, null in the JSON, as "n/a")."""

@@ -1,5 +1,5 @@
 """Command line: ``roledrake run``, ``config``, ``evaluate``, ``show``,
-``reproduce``, ``bench`` and ``oracle``."""
+``reproduce``, ``bench``, ``oracle`` and ``live``."""
 
 from __future__ import annotations
 
@@ -32,6 +32,7 @@ roledrake: Q-learning role allocation for physical human-robot cooperation
   roledrake reproduce --preset tiny             the paper's claims rerun
   roledrake bench --preset tiny                 allocators on one bench
   roledrake oracle                the room to win on the 1-DOF model
+  roledrake live --task one_dof   drive the panel yourself in the browser
 
 Every error prints one line naming the problem and exits with status 2.
 """
@@ -182,6 +183,42 @@ def build_parser() -> argparse.ArgumentParser:
                              "one_dof)")
     oracle.add_argument("--workers", type=int, default=2)
     oracle.add_argument("--out", type=_path, default=Path("oracle"))
+    live = commands.add_parser(
+        "live", help="a person drives the operator from the browser, at "
+                     "real time",
+        description="Starts Meshcat on localhost and prints its URL; keys "
+                    "(or a gamepad) set the operator hand's desired speed "
+                    "along the task path, and the operator's arm turns it "
+                    "into the force on the panel (docs/live.md). The "
+                    "allocator learns across trials. Enter starts a "
+                    "trial, R resets it, Q quits; after each trial the "
+                    "session is written to --out as roledrake run writes "
+                    "a run. Refused when the machine simulates the loop "
+                    "at less than 0.9 of real time.")
+    _add_scenario_arguments(live)
+    live.add_argument("--input", dest="source", default="keyboard",
+                      choices=("keyboard", "gamepad"),
+                      help="where the intent comes from (default: "
+                           "%(default)s)")
+    live.add_argument("--input-mode", dest="mode", default="velocity",
+                      choices=("velocity", "force"),
+                      help="velocity: the hand's desired speed (m/s), "
+                           "through the operator's arm; force: the force "
+                           "along the path (N), saturated at "
+                           "operator.max_force, for experts (default: "
+                           "%(default)s)")
+    live.add_argument("--out", type=_path, default=Path("roledrake-live"),
+                      help="session folder (default: %(default)s)")
+    live.add_argument("--realtime-rate", type=float, default=1.0,
+                      metavar="RATE",
+                      help="target rate of simulated to wall time "
+                           "(default: %(default)s; 0: as fast as "
+                           "possible, for tests)")
+    live.add_argument("--trials", type=_integer, metavar="N",
+                      help="end the session after N trials (default: "
+                           "when Q is pressed)")
+    live.add_argument("--verbose", action="store_true",
+                      help="also Drake's informational lines")
     bench = commands.add_parser(
         "bench", help="every allocator against a population of operators: "
                       "a leaderboard",
@@ -401,6 +438,22 @@ def _evaluate(args) -> int:
     return 0
 
 
+def _live(args) -> int:
+    import math
+    if not math.isfinite(args.realtime_rate) or args.realtime_rate < 0:
+        raise UsageError(f"--realtime-rate must be a number >= 0 (got "
+                         f"{args.realtime_rate})")
+    if args.trials is not None and args.trials < 1:
+        raise UsageError(f"--trials must be at least 1 (got {args.trials})")
+    scenario = load_scenario(args.config, args.overrides, task=args.task)
+    _check_writable(args.out, "output folder")
+    from roledrake.live import LiveOptions, live_session
+    return live_session(scenario, LiveOptions(
+        source=args.source, mode=args.mode, out=args.out,
+        realtime_rate=args.realtime_rate, trials=args.trials,
+        argv=args.argv, verbose=args.verbose))
+
+
 def _reproduce(args) -> int:
     if args.workers < 1:
         raise UsageError("--workers must be at least 1")
@@ -434,7 +487,8 @@ def _oracle(args) -> int:
 
 
 _COMMANDS = {"run": _run, "show": _show, "evaluate": _evaluate,
-             "reproduce": _reproduce, "bench": _bench, "oracle": _oracle}
+             "reproduce": _reproduce, "bench": _bench, "oracle": _oracle,
+             "live": _live}
 
 
 def run_command(argv: Optional[List[str]] = None) -> int:

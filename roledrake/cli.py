@@ -213,7 +213,7 @@ def build_parser() -> argparse.ArgumentParser:
                       metavar="RATE",
                       help="target rate of simulated to wall time "
                            "(default: %(default)s; 0: as fast as "
-                           "possible, for tests)")
+                           "possible, for tests, and never refused)")
     live.add_argument("--trials", type=_integer, metavar="N",
                       help="end the session after N trials (default: "
                            "when Q is pressed)")

@@ -158,13 +158,14 @@ def live_session(scenario: Scenario, options: LiveOptions,
     capacity = context.get_time() / max(time.perf_counter() - wall, 1e-9)
     runner.system.visualizer.stop_recording()
     target = options.realtime_rate
-    needed = MIN_REALTIME_RATE * (min(target, 1.0) if target > 0 else 1.0)
+    # A session as fast as possible (a test's) promises no real time.
+    needed = MIN_REALTIME_RATE * min(target, 1.0)
 
     def refuse(rate: float, when: str):
         raise LiveRefused(
             f"live: this machine simulates the loop at {rate:.2f} of real "
             f"time {when}; a live session needs at least {needed:.2f}")
-    if capacity < needed:
+    if target > 0 and capacity < needed:
         refuse(capacity, f"(over {CALIBRATION:g} s simulated, before the "
                          f"session)")
     say(f"Meshcat: {meshcat.web_url()}")
@@ -249,7 +250,7 @@ def live_session(scenario: Scenario, options: LiveOptions,
                 achieved = trial_sim / trial_wall
                 say(f"achieved real-time rate over the first "
                     f"{trial_sim:.1f} s: {achieved:.3f}")
-                if achieved < needed:
+                if target > 0 and achieved < needed:
                     refuse(achieved, f"over the first {trial_sim:.1f} s "
                                      f"of the first trial")
             meshcat.SetRealtimeRate(trial_sim / max(trial_wall, 1e-9))

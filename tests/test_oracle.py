@@ -186,3 +186,24 @@ def test_roledrake_oracle_writes_its_files_as_one_set(exhaustive, tmp_path,
         command.oracle_command(["one_dof"], 1, out, "second")
     assert written   # one of the pair was written before Ctrl-C
     assert {path.name: path.read_bytes() for path in out.iterdir()} == before
+
+
+def test_roledrake_oracle_runs_then_reads_its_search_back(tmp_path,
+                                                          monkeypatch,
+                                                          capsys):
+    from roledrake.cli import main
+    from roledrake.experiments import oracle_command as command
+    monkeypatch.setenv("ROLEDRAKE_CACHE", str(tmp_path / "cache"))
+    monkeypatch.setitem(command.ORACLE, "one_dof", ex.OracleSize(
+        "exhaustive", (0,), (100, 101), actions=(0.4,)))
+    out = str(tmp_path / "oracle")
+    assert main(["oracle", "--workers", "1", "--out", out]) == 0
+    first = capsys.readouterr().out
+    assert "1 schedules x 1 training units x 1 installations" in first
+    assert "searched now" in first
+    assert main(["oracle", "--workers", "1", "--out", out]) == 0
+    again = capsys.readouterr().out
+    assert "read back from its result file, this call's runs 0 s" in again
+    table = [line for line in first.splitlines() if line.startswith("| 1-")]
+    assert table and table == [line for line in again.splitlines()
+                               if line.startswith("| 1-")]

@@ -68,6 +68,8 @@ class OracleResult:
         reused: the search was read from its result file, not run.
         run_time: summed wall time (s) of the runs this call made (0 when
             everything was read back).
+        search_time: the part of ``compute_time`` (s) the search took,
+            without the held-out scoring.
     """
 
     task: str
@@ -80,6 +82,7 @@ class OracleResult:
     compute_time: float
     reused: bool = False
     run_time: float = 0.0
+    search_time: float = 0.0
 
     @property
     def fixed(self) -> Estimate:
@@ -345,7 +348,7 @@ def run_oracle(task: str, size: OracleSize, executor: Executor,
         oracle=oracle, fixed_test=np.array(held_out["fixed"], dtype=float),
         oracle_test=np.array(held_out["oracle"], dtype=float),
         compute_time=search_time + held_out["compute_time"], reused=reused,
-        run_time=scores.compute_time)
+        run_time=scores.compute_time, search_time=search_time)
 
 
 def oracle_table(results: Sequence[OracleResult]) -> List[Dict[str, str]]:

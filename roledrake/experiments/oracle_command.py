@@ -56,14 +56,15 @@ def result_record(result: OracleResult) -> dict:
 def cost_line(result: OracleResult) -> str:
     """The search's measured compute per schedule, and this call's."""
     schedules = len(result.train)
-    per = result.compute_time / schedules if schedules else float("nan")
+    per = result.search_time / schedules if schedules else float("nan")
     now = ("read back from its result file" if result.reused
            else "searched now")
     return (f"{result.task}: {schedules} schedules x "
             f"{len(result.size.train_units())} training units x "
-            f"{result.size.episodes} installations, compute "
-            f"{result.compute_time:.0f} s ({per:.2f} s per schedule); "
-            f"{now}, this call's runs {result.run_time:.0f} s")
+            f"{result.size.episodes} installations, search compute "
+            f"{result.search_time:.0f} s ({per:.2f} s per schedule), "
+            f"held-out scoring {result.compute_time - result.search_time:.0f}"
+            f" s; {now}, this call's runs {result.run_time:.0f} s")
 
 
 def oracle_command(tasks: Sequence[str], workers: int, out: Path,

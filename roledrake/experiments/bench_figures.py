@@ -7,6 +7,7 @@ figure."""
 from __future__ import annotations
 
 import io
+import math
 from pathlib import Path
 from typing import Dict, List, Sequence, Tuple
 
@@ -68,15 +69,21 @@ def plot_column(runs: Sequence[BenchRun], board: Leaderboard,
             ax.errorbar(estimate.mean, row + 0.2,
                         xerr=[[estimate.mean - low], [high - estimate.mean]],
                         fmt="s", color="black", capsize=3, markersize=5,
-                        label="mean, 95 % CI" if row == rows[0] else None)
+                        label=(("geometric mean" if quantity in dict(RATIOS)
+                                else "mean") + ", 95 % CI")
+                        if row == rows[0] else None)
     if quantity in dict(RATIOS):
         ax.axvline(1.0, color="0.4", linestyle="--", linewidth=1)
     # Ratios on a log scale (their intervals are symmetric there).
     if quantity in dict(RATIOS):
         ax.set_xscale("log")
-        plain = FuncFormatter(lambda value, _: f"{value:g}")
-        ax.xaxis.set_major_formatter(plain)
-        ax.xaxis.set_minor_formatter(plain)
+        ax.xaxis.set_major_formatter(FuncFormatter(
+            lambda value, _: f"{value:g}"))
+        # Minor ticks labelled at 2 and 5 of each decade only.
+        ax.xaxis.set_minor_formatter(FuncFormatter(
+            lambda value, _: f"{value:g}" if value > 0 and round(
+                value / 10 ** math.floor(math.log10(value))) in (2, 5)
+            else ""))
     else:
         plain_axis(ax.xaxis)
     ax.set_yticks(rows, [oracle_label if name == ORACLE else name

@@ -23,6 +23,7 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
+import matplotlib.ticker  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -95,12 +96,18 @@ def main() -> None:
         ax.plot(x, on, "o-", markersize=3, label="learning on")
         ax.plot(x, off, "s--", markersize=3, label="learning off (frozen "
                                                    "initial state)")
-        ax.set_yscale("log")
-        ax.set_ylabel("OES")
+        for window in (first, last):
+            ax.axvspan(window.start + 0.5, window.stop + 0.5, color="0.9",
+                       zorder=0)
+        ax.set_ylabel("OES (lower is better)")
+        ax.set_ylim(bottom=0)
         ax.set_title(allocator, fontsize=9)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7)
-    axes[-1].set_xlabel("training installation (8 operators x 3, seed 0)")
+    axes[-1].set_xlabel(f"training installation (8 operators x 3, seed 0;"
+                        f" shaded: the first and last {WINDOW} compared)")
+    axes[-1].xaxis.set_major_locator(
+        matplotlib.ticker.MaxNLocator(integer=True))
     buffer = io.BytesIO()
     figure.savefig(buffer, format="png", dpi=110)
     plt.close(figure)

@@ -136,8 +136,13 @@ def test_a_signal_during_the_commit_waits_for_it(tmp_path, monkeypatch):
         return real(source, target)
 
     monkeypatch.setattr("roledrake.io.os.replace", interrupted)
-    with pytest.raises(KeyboardInterrupt):   # raised once it is done
-        _write_set(tmp_path, {"a.csv": "new a\n", "b.md": "new b\n"})
+    # Python's own Ctrl-C handler, whatever an earlier test left in place.
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        with pytest.raises(KeyboardInterrupt):   # raised once it is done
+            _write_set(tmp_path, {"a.csv": "new a\n", "b.md": "new b\n"})
+    finally:
+        signal.signal(signal.SIGINT, before)
     monkeypatch.undo()
     assert _contents(tmp_path) == {"a.csv": "new a\n", "b.md": "new b\n",
                                    MANIFEST: (tmp_path / MANIFEST).read_text()}

@@ -291,6 +291,12 @@ def _check_writable(folder: Path, what: str) -> None:
                          f"({error.strerror})") from None
 
 
+def _check_workers(args) -> None:
+    """Refuses fewer than one worker."""
+    if args.workers < 1:
+        raise UsageError("--workers must be at least 1")
+
+
 def _run(args) -> int:
     collision = path_collision(args.checkpoint, args.out)
     if collision:
@@ -455,8 +461,7 @@ def _live(args) -> int:
 
 
 def _reproduce(args) -> int:
-    if args.workers < 1:
-        raise UsageError("--workers must be at least 1")
+    _check_workers(args)
     from roledrake.experiments import PRESETS
     from roledrake.experiments.report import reproduce
     _check_writable(args.out, "output folder")
@@ -466,8 +471,7 @@ def _reproduce(args) -> int:
 
 
 def _bench(args) -> int:
-    if args.workers < 1:
-        raise UsageError("--workers must be at least 1")
+    _check_workers(args)
     if args.timings is not None and not args.estimate:
         raise UsageError("--timings needs --estimate")
     from roledrake.experiments.bench_command import bench_command
@@ -478,8 +482,7 @@ def _bench(args) -> int:
 
 
 def _oracle(args) -> int:
-    if args.workers < 1:
-        raise UsageError("--workers must be at least 1")
+    _check_workers(args)
     from roledrake.experiments.oracle_command import oracle_command
     _check_writable(args.out, "output folder")
     return oracle_command(list(dict.fromkeys(args.task or ["one_dof"])),

@@ -232,52 +232,25 @@ class QLearningRoleAllocator(TabularRoleAllocator):
                                          f"{observed} outside 0..."
                                          f"{self._fuzzy_states - 1}")
         if self._delta:
-            return self._delta_step(context, discrete_state, episode,
-                                    s_next, cost, uniform)
+            # Delta-alpha: the state is (fuzzy state, current role), an
+            # action moves the role index by MOVES[a] (clipped to the
+            # sorted roles); reward and update as the paper's.
+            role_index = int(episode[_ROLE_INDEX])
+            s_next = s_next * self._roles.size + role_index
+            columns = len(MOVES)
+        else:
+            columns = self._actions.size
         if episode[_STARTED] < 0.5:
             # First step: s0 observed, the initial role a0 already acts.
             episode[_LAST_STATE], episode[_STARTED] = s_next, 1.0
             episode[_LAST_COST] = cost
             discrete_state.set_value(self._episode, episode)
             return None
-        n_actions = self._actions.size
-        q = context.get_discrete_state(self._q).get_value()
-        q_next = q[s_next * n_actions:(s_next + 1) * n_actions]
-        u_explore, u_pick = uniform
-        a_next = choose_action(q_next, u_explore, u_pick, self._epsilon)
-        assert 0 <= a_next < n_actions, a_next  # alpha_1 stays an action
-        if self._mode is LearningMode.LEARN:
-            reward = -(cost - episode[_LAST_COST])
-            s, a = int(episode[_LAST_STATE]), int(episode[_LAST_ACTION])
-            refused = self._learn_entry(
-                context, discrete_state, q, s * n_actions + a, reward,
-                self._config.discount, self._config.learning_rate, q_next,
-                a_next)
-            if refused is not None:
-                return refused
-        episode[_LAST_STATE], episode[_LAST_ACTION] = s_next, a_next
-        episode[_LAST_COST], episode[_ROLE] = cost, self._actions[a_next]
-        discrete_state.set_value(self._episode, episode)
-        return None
-
-    def _delta_step(self, context, discrete_state, episode: np.ndarray,
-                    fuzzy_state: int, cost: float, uniform: np.ndarray):
-        """A step with Delta-alpha actions: the state is (fuzzy state,
-        current role), the action moves the role index by MOVES[a]
-        (clipped to the sorted roles); reward and update as the paper's."""
-        role_index = int(episode[_ROLE_INDEX])
-        s_next = fuzzy_state * self._roles.size + role_index
-        if episode[_STARTED] < 0.5:
-            # First step: s0 observed, the initial role acts ("keep").
-            episode[_LAST_STATE], episode[_STARTED] = s_next, 1.0
-            episode[_LAST_COST] = cost
-            discrete_state.set_value(self._episode, episode)
-            return None
-        columns = len(MOVES)
         q = context.get_discrete_state(self._q).get_value()
         q_next = q[s_next * columns:(s_next + 1) * columns]
         u_explore, u_pick = uniform
         a_next = choose_action(q_next, u_explore, u_pick, self._epsilon)
+        assert 0 <= a_next < columns, a_next  # alpha_1 stays an action
         if self._mode is LearningMode.LEARN:
             reward = -(cost - episode[_LAST_COST])
             s, a = int(episode[_LAST_STATE]), int(episode[_LAST_ACTION])
@@ -287,10 +260,14 @@ class QLearningRoleAllocator(TabularRoleAllocator):
                 a_next)
             if refused is not None:
                 return refused
-        role_index = min(max(role_index + MOVES[a_next], 0),
-                         self._roles.size - 1)
+        if self._delta:
+            role_index = min(max(role_index + MOVES[a_next], 0),
+                             self._roles.size - 1)
+            episode[_ROLE_INDEX] = role_index
+            role = self._roles[role_index]
+        else:
+            role = self._actions[a_next]
         episode[_LAST_STATE], episode[_LAST_ACTION] = s_next, a_next
-        episode[_LAST_COST], episode[_ROLE] = cost, self._roles[role_index]
-        episode[_ROLE_INDEX] = role_index
+        episode[_LAST_COST], episode[_ROLE] = cost, role
         discrete_state.set_value(self._episode, episode)
         return None

@@ -33,7 +33,8 @@ from roledrake.config import (FEATURE_NAMES, FilterKind, Scenario,
                               load_scenario)
 from roledrake.results import EpisodeResult
 from roledrake.runner import EpisodeRunner
-from roledrake.stats import Estimate, mean_ci, ratio_of_means_ci
+from roledrake.stats import (Estimate, bootstrap_ci, mean_ci,
+                             ratio_of_means_ci)
 from roledrake.systems.fuzzy import FuzzyStateEncoder
 from roledrake.systems.human import felt_admittance
 from roledrake.systems.sensing import filter_denominator
@@ -105,10 +106,14 @@ class TimeStepRow:
 def time_step_table(task: str, readings: Sequence[str], fixed_episodes: int,
                     learning_episodes: int, seed: int = 0,
                     keep: Dict[float, List[np.ndarray]] = None,
-                    extra: Sequence[str] = ()) -> List[TimeStepRow]:
+                    extra: Sequence[str] = (),
+                    learning_seeds: Sequence[int] = ()) -> List[TimeStepRow]:
     """One row per fixed role and one for a learning run, under
-    ``readings`` and ``extra``; ``keep``, when given, receives the learning
-    runs' fuzzy features (:func:`run`) by time step."""
+    ``readings`` and ``extra``; the learning row is the mean over the
+    runs of ``learning_seeds`` (default: ``seed`` alone), since a
+    learner's choices, discontinuous in its inputs, part ways between
+    time steps within one run. ``keep``, when given, receives the first
+    learning run's fuzzy features (:func:`run`) by time step."""
     policies = [(f"fixed {role}", fixed(role), fixed_episodes)
                 for role in FIXED_ROLES]
     policies.append((f"learning ({learning_episodes} ep.)", [],
@@ -116,18 +121,22 @@ def time_step_table(task: str, readings: Sequence[str], fixed_episodes: int,
     rows = []
     for name, overrides, episodes in policies:
         thf, tjerk = {}, {}
+        seeds = (learning_seeds or (seed,)) if not overrides else (seed,)
         for h in TIME_STEPS:
-            # Only the learning run has features to log (a fixed role
-            # builds none).
-            signals = None if overrides else []
-            results = run(scenario_for(task, readings, [
-                *extra, *overrides, f"time_step={h}"], seed), episodes,
-                signals)
-            figures = means(results)
-            thf[h], tjerk[h] = (figures["thf_integral"],
-                                figures["tjerk_integral"])
-            if keep is not None and not overrides:
-                keep[h] = signals
+            figures = []
+            for index, run_seed in enumerate(seeds):
+                # Only the learning run has features to log (a fixed role
+                # builds none).
+                signals = None if overrides else []
+                results = run(scenario_for(task, readings, [
+                    *extra, *overrides, f"time_step={h}"], run_seed),
+                    episodes, signals)
+                figures.append(means(results))
+                if keep is not None and not overrides and index == 0:
+                    keep[h] = signals
+            thf[h], tjerk[h] = (
+                float(np.mean([f[key] for f in figures]))
+                for key in ("thf_integral", "tjerk_integral"))
         rows.append(TimeStepRow(name, thf, tjerk))
     return rows
 
@@ -300,8 +309,9 @@ class PairedSpread:
     values: Dict[str, Dict[float, np.ndarray]]  # metric -> h -> pairs
 
     def mean(self, name: str, h: float) -> Estimate:
-        """Mean over the pairs with its 95 % t interval."""
-        return mean_ci(self.values[name][h])
+        """Mean over the pairs with its 95 % BCa bootstrap interval (of a
+        positive quantity: never below zero)."""
+        return bootstrap_ci(self.values[name][h])
 
     def ratio(self, name: str, h: float) -> Estimate:
         """Geometric mean over the pairs of value(h) / value(1 ms), minus

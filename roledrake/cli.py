@@ -343,7 +343,8 @@ def _run_claimed(args) -> int:
         bar.write(f"episode {result.episode + 1:3d}/{total}  "
                   f"OES {result.oes:10.1f}  THF "
                   f"{result.thf_integral:7.1f} N s  time "
-                  f"{result.completion_time:6.2f} s  violations "
+                  f"{result.completion_time:6.2f} s  overshoot "
+                  f"{1000 * result.overshoot:5.1f} mm  violations "
                   f"{result.violations}  mean alpha "
                   f"{result.mean_alpha:.2f}  "
                   f"[{time.perf_counter() - started:6.1f} s]{ending}")

@@ -9,7 +9,9 @@ each entry as a ``--set``, regenerates the results of the earlier bench
   feature is the distance from the start, and the features' ranges are the
   old ones (``docs/readings.md``, decisions 3, 5 and 9);
 * :data:`PREVIOUS_OPERATOR`: white force noise per tick, no impedance
-  adaptation, a fixed pace (``docs/operator.md``).
+  adaptation, a fixed pace (``docs/operator.md``);
+* :data:`PREVIOUS_END`: the episode ends on the panel's arrival at the
+  target, not once it has settled there.
 """
 
 PREVIOUS_SIGNAL_PATH = (
@@ -27,4 +29,6 @@ PREVIOUS_OPERATOR = (
     "operator.impedance_adaptation=false",
     "operator.pace_adaptation=false",
 )
-PREVIOUS_READINGS = PREVIOUS_SIGNAL_PATH + PREVIOUS_OPERATOR
+# The episode ended on the panel's arrival at the target.
+PREVIOUS_END = ("task.settle_time=0",)
+PREVIOUS_READINGS = PREVIOUS_SIGNAL_PATH + PREVIOUS_OPERATOR + PREVIOUS_END

@@ -42,8 +42,15 @@ class EpisodeResult:
     which grow as the tick shrinks and so carry no unit. OES is Eq. 5
     with the scenario's scales, of the form ``metrics.form`` names; the
     files name each figure with its unit (:data:`COLUMN_OF`).
-    ``completion_time`` (s)
-    is NaN when the target was not reached within the time limit;
+    ``completion_time`` (s) is when the panel first arrived within the
+    target tolerance (the tick after), NaN when the episode did not end
+    at the target (``reached``: settled there, or stayed
+    ``task.max_dwell`` after arriving) within the time limit;
+    ``overshoot`` (m) is the furthest the panel went past the target
+    along the opening's axis, ``time_outside`` (s) its time outside the
+    allowed region and ``settling_time`` (s) the time from its first
+    arrival to the start of the stay within the tolerance that settled
+    it (NaN when it did not settle);
     ``max_tracking_error`` (m) is the largest distance between the panel
     and the admittance command over the 100 Hz samples.
 
@@ -72,6 +79,9 @@ class EpisodeResult:
     status: str
     thf_integral: float
     tjerk_integral: float
+    overshoot: float
+    time_outside: float
+    settling_time: float
     series: Dict[str, np.ndarray] = dataclasses.field(repr=False)
     oscillation_index: float = math.nan
 
@@ -118,16 +128,19 @@ COLUMN_OF = {"episode": "episode", "thf_integral": "thf_N_s",
              "ticks": "ticks", "max_tracking_error": "max_tracking_error_m",
              "status": "status", "oscillation_index": "oscillation_index",
              "thf": "thf_tick_sum", "tjerk": "tjerk_tick_sum",
-             "peak_force": "peak_force_N"}
+             "peak_force": "peak_force_N", "overshoot": "overshoot_m",
+             "time_outside": "time_outside_s",
+             "settling_time": "settling_time_s"}
 # EpisodeResult fields in the order of the columns of episodes.csv.
 EPISODE_FIELDS = ("episode", "thf_integral", "tjerk_integral", "oes",
+                  "overshoot", "time_outside", "settling_time",
                   "completion_time", "reached", "violations", "mean_alpha",
                   "ticks", "max_tracking_error", "status",
                   "oscillation_index", "thf", "tjerk")
 EPISODE_COLUMNS = tuple(COLUMN_OF[name] for name in EPISODE_FIELDS)
 # The figures the summary compares between the first and last windows.
 SUMMARY_FIELDS = ("oes", "thf_integral", "tjerk_integral", "completion_time",
-                  "mean_alpha")
+                  "overshoot", "mean_alpha")
 
 
 def column(field: str) -> str:
@@ -423,6 +436,7 @@ def summary_lines(summary: Dict[str, object]) -> List[str]:
                 ("thf_N_s", "THF (N s)", ".1f"),
                 ("tjerk_m_s2", "TJerk (m/s^2)", ".1f"),
                 ("completion_time_s", "time (s)", ".2f"),
+                ("overshoot_m", "overshoot (m)", ".3f"),
                 ("mean_alpha", "mean alpha", ".2f")))]
     if summary.get("partial"):
         lines.append(f"  PARTIAL: interrupted after {total} of "
@@ -456,7 +470,7 @@ class SavedRun:
 # The figures that an episode which ended normally ("reached", "time
 # limit") has finite; one stopped on a fault may hold NaN.
 _FIGURES = ("thf", "tjerk", "oes", "mean_alpha", "max_tracking_error",
-            "thf_integral", "tjerk_integral")
+            "thf_integral", "tjerk_integral", "overshoot", "time_outside")
 _NORMAL = ("reached", "time limit")
 POLICY_KEYS = ("q_table", "actions", "algorithm", "episodes_done",
                "format_version")

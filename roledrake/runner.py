@@ -1,8 +1,9 @@
 """Repeated installations on one built diagram (decision 6).
 
 An episode is one installation from the start pose to the target, ending
-when the panel reference point is within tolerance of the target or at the
-time limit. The diagram is built once; between episodes the context is reset
+at the target when the panel reference point has stayed within tolerance
+of it for ``task.settle_time`` (it has settled) or ``task.max_dwell``
+after it first arrived there, else at the time limit. The diagram is built once; between episodes the context is reset
 and the allocator's learned state (the Q-table of the tabular allocators;
 :mod:`roledrake.systems.contract`) carried over (rebuilding would leak memory
 in drake 1.51 and cost time).
@@ -19,9 +20,9 @@ a status naming the station, and the learned state carried over is always
 the last finite one.
 
 The runner advances a learning period at a time and checks in between, so
-no Python runs per tick: an episode that reaches the target in a period
+no Python runs per tick: an episode that ends at the target in a period
 runs on to its end, where the runner cuts it back to the tick after the
-one that reached it (the metrics' totals hold from there on, no allocator
+one it ended on (the metrics' totals hold from there on, no allocator
 or planner acts in between; the logs are cut back), the episode it would
 have been stopped at, bit for bit. A recording episode is checked after
 every tick instead (a Simulator monitor), so that nothing past its end is
@@ -432,8 +433,9 @@ class EpisodeRunner:
         return EpisodeResult(
             episode=self._episode, thf=float(totals["thf"]),
             tjerk=float(totals["tjerk"]), oes=float(totals["oes"]),
-            completion_time=(float(completion) if reached
-                             else float("nan")),
+            # The tick after the one the panel arrived on.
+            completion_time=(totals["arrival_time"] + self._time_step
+                             if reached else math.nan),
             reached=reached, violations=int(totals["violations"]),
             mean_alpha=(float(np.mean(series["alpha"])) if samples
                         else math.nan),
@@ -442,7 +444,12 @@ class EpisodeRunner:
                 series["position"] - series["desired_position"], axis=1)))
                 if samples else math.nan),
             status=status, thf_integral=float(totals["thf_integral"]),
-            tjerk_integral=float(totals["tjerk_integral"]), series=series,
+            tjerk_integral=float(totals["tjerk_integral"]),
+            overshoot=float(totals["overshoot"]),
+            time_outside=float(totals["time_outside"]),
+            settling_time=(float(totals["settling_time"])
+                           if totals["settled"] > 0.5 else math.nan),
+            series=series,
             oscillation_index=oscillation_index(series["f_h"], LOG_PERIOD))
 
     def _series(self, context) -> Dict[str, np.ndarray]:

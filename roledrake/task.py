@@ -39,6 +39,8 @@ class TaskGeometry:
         self.low_max = np.array(task.low_area_max, dtype=float)
         self.half_width = float(task.opening_half_width)
         self.tolerance = float(task.target_tolerance)
+        self.settle_time = float(task.settle_time)
+        self.max_dwell = float(task.max_dwell)
         axis = self.target - self.entrance
         self.opening_length = float(np.linalg.norm(axis))
         self.axis = axis / self.opening_length

@@ -23,7 +23,7 @@ from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 from roledrake.config import load_scenario
 from roledrake.results import EpisodeResult
 from roledrake.runner import EpisodeRunner
-from roledrake.stats import mean_ci
+from roledrake.stats import bootstrap_ci, geometric_mean_ci
 from roledrake.systems.operator_noise import PhysiologicalForce
 from roledrake.trajectories import minimum_jerk_profile
 
@@ -218,10 +218,10 @@ def row_minimum_jerk(role: float = 0.4) -> Row:
     grid = np.arange(0.0, duration + operator.feedback_delay, 0.01)
     ideal_shape = _profile_shape(grid, np.array(
         [minimum_jerk_profile(t, duration)[1] for t in grid]))
-    ratio = mean_ci([s[0] for s in shapes])
-    peak = mean_ci([s[1] for s in shapes])
-    fit = mean_ci(r_squared)
-    force = mean_ci(forces)
+    ratio = geometric_mean_ci([s[0] for s in shapes])
+    peak = bootstrap_ci([s[1] for s in shapes])
+    fit = bootstrap_ci(r_squared)
+    force = bootstrap_ci(forces)
     agrees = (fit.mean >= 0.9
               and DYAD_FORCE_RANGE[0] <= force.mean <= DYAD_FORCE_RANGE[1])
     return Row(

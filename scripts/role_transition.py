@@ -30,7 +30,7 @@ import numpy as np
 from roledrake.config import load_scenario
 from roledrake.results import episodes_csv
 from roledrake.runner import EpisodeRunner
-from roledrake.stats import mean_ci
+from roledrake.stats import bootstrap_ci
 
 SETTINGS = {
     "step": ("admittance.role_transition=step",),
@@ -75,7 +75,7 @@ def fixed(setting: str, seed: int, evaluate: int):
 
 
 def _interval(values) -> str:
-    estimate = mean_ci(values)
+    estimate = bootstrap_ci(values)  # OES: positive
     if estimate.n < 2:
         return f"{estimate.mean:.2f}"
     return f"{estimate.mean:.2f} [{estimate.low:.2f}, {estimate.high:.2f}]"

@@ -29,7 +29,8 @@ def _run(allocator, operator, *oes, stratum="nominal"):
     person = Operator(stratum, operator, {"feedback_delay": 0.15})
     return BenchRun(allocator, person, 100, [
         {"oes": value, "thf": 1.0, "tjerk": 2.0, "thf_integral": 0.001,
-         "tjerk_integral": 0.002, "completion_time": 5.0,
+         "tjerk_integral": 0.002, "completion_time": 5.0, "overshoot": 0.004,
+         "time_outside": 0.0, "settling_time": 0.1,
          "violations": 0, "oscillation_index": 0.1, "peak_force": 30.0,
          "reached": True, "status": "reached"} for value in oes])
 
@@ -72,8 +73,8 @@ def test_the_leaderboard_by_hand():
         board, "oracle")
     assert runs_csv(runs).splitlines()[0].startswith(
         "allocator,operator,stratum,draw,seed,episode,oes,thf_N_s,"
-        "tjerk_m_s2,completion_time_s,violations,oscillation_index,"
-        "peak_force_N,")
+        "tjerk_m_s2,overshoot_m,time_outside_s,settling_time_s,"
+        "completion_time_s,violations,oscillation_index,peak_force_N,")
     assert headline(board).startswith(
         "Yes: mine beats the best fixed role (fixed 0.4, chosen on "
         "training units)")
@@ -350,13 +351,14 @@ def test_bench_figures_skip_an_all_zero_column_and_keep_linear_axes(
     runs[0].episodes[0]["thf_integral"] = 100.0    # a 100x span
     board = leaderboard(runs, "fixed 0.4")
     written, skipped = plot_columns(runs, board, "oracle", tmp_path)
-    # No violation anywhere: no empty figure.
-    assert skipped == ["violations"]
+    # No violation and no time outside anywhere: no empty figure.
+    assert skipped == ["time_outside", "violations"]
     assert not (tmp_path / "bench_violations.png").exists()
     assert (tmp_path / "bench_thf_N_s.png").is_file()
     assert set(written) == {name for name, _ in
                             (*leaderboard_module.METRICS,
-                             *leaderboard_module.RATIOS)} - {"violations"}
+                             *leaderboard_module.RATIOS)} - {
+                                 "violations", "time_outside"}
     import matplotlib.pyplot as plt
     scales = {}
     close = plt.close

@@ -12,17 +12,19 @@ POLICIES = ["fixed 0.2", "fixed 0.4", "fixed 1.0", "learning (5 ep.)"]
 # light admittance: docs/bench_validity.md): its totals are those of a
 # growing oscillation seeded by the noise, so they agree across time steps
 # only because every h draws the same noise path (the 1 ms noise grid).
-# The learning run is docs/bench_validity.md's, 5 installations: a
-# learner's choices are discontinuous in its inputs, so its runs at
-# different h part ways (a 2-installation run of seed 0 differs by 10.9 %
-# in THF at 2 ms; over 8 seeds the means agree within 4.7 %).
+# The learning run is docs/bench_validity.md's, 5 installations, as the
+# mean over seeds 0-2: a learner's choices are discontinuous in its
+# inputs, so one run at different h parts ways (seed 0 differs by 13.5 %
+# in TJerk at 2 ms, seed 1 by 11.1 % in THF; the means over seeds 0-3
+# agree within 6.4 %).
 CASES = [(policy, name) for policy in POLICIES for name in ("thf", "tjerk")]
 
 
 @pytest.fixture(scope="module")
 def default_rows():
     return {row.policy: row for row in bench.time_step_table(
-        "one_dof", (), fixed_episodes=1, learning_episodes=5, extra=())}
+        "one_dof", (), fixed_episodes=1, learning_episodes=5, extra=(),
+        learning_seeds=(0, 1, 2))}
 
 
 @pytest.mark.parametrize("policy, name", CASES)

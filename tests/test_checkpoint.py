@@ -28,7 +28,8 @@ def _summary(episode, oes):
             "violations": 0, "mean_alpha": 0.4, "ticks": 100,
             "max_tracking_error": 0.001, "status": "reached",
             "oscillation_index": 0.25, "thf_integral": 0.0015,
-            "tjerk_integral": 0.0025}
+            "tjerk_integral": 0.0025, "overshoot": 0.003,
+            "time_outside": 0.0, "settling_time": 0.0}
 
 
 def _state(episodes=2, sets=2, seed=0):
@@ -131,7 +132,8 @@ _WRITER = textwrap.dedent("""
                     "violations": 0, "mean_alpha": 0.4, "ticks": 1,
                     "max_tracking_error": 0.0, "status": "reached",
                     "oscillation_index": 0.0, "thf_integral": 0.001,
-                    "tjerk_integral": 0.001}
+                    "tjerk_integral": 0.001, "overshoot": 0.0,
+                    "time_outside": 0.0, "settling_time": 0.0}
                    for k in range(done)]
         blobs.append(encode(RunState(scenario, done, results,
                                      np.full((625, 6), float(done)))))

@@ -74,7 +74,10 @@ def test_arm_learning_run_tracks_the_admittance_command(operator, tolerance):
         error = np.linalg.norm(series["position"] - series["desired_position"],
                                axis=1)
         assert result.max_tracking_error == error.max()
-        assert error.max() < tolerance, error.max()
+        # Up to the arrival: at the target a learner's alpha_1 can make
+        # the loop oscillate, faster than the arm follows (docs/arm.md).
+        moving = series["time"] <= result.completion_time
+        assert error[moving].max() < tolerance, error[moving].max()
         start = np.array(runner.scenario.task.start)
         np.testing.assert_allclose(series["position"][0], start, atol=1e-3)
     assert (runner.q_table != 0).any()
@@ -95,7 +98,8 @@ def test_cli_run_writes_results(tmp_path):
     assert "OES" in completed.stdout
     rows = (out / "episodes.csv").read_text().strip().splitlines()
     assert len(rows) == 3 and rows[0].startswith(
-        "episode,thf_N_s,tjerk_m_s2,oes,completion_time_s")
+        "episode,thf_N_s,tjerk_m_s2,oes,overshoot_m,time_outside_s,"
+        "settling_time_s,completion_time_s")
     assert "THF (N s)" in completed.stdout and "TJerk (m/s^2)" in (
         completed.stdout)
     assert "THF (N)" not in completed.stdout

@@ -86,12 +86,18 @@ def test_an_episode_run_on_past_its_end_is_cut_back_to_it():
     runner = EpisodeRunner(scenario)
     unrecorded = runner.run_episode(0)
     ran_to = runner.simulator.get_context().get_time()
-    assert unrecorded.reached and ran_to > unrecorded.completion_time
+    assert unrecorded.reached and ran_to > _end(unrecorded, scenario)
     recording = EpisodeRunner(scenario, start_meshcat())
     recorded = recording.run_episode(0, record=True)
-    assert recording.simulator.get_context().get_time() == (
-        recorded.completion_time)
+    assert recording.simulator.get_context().get_time() == pytest.approx(
+        _end(recorded, scenario), abs=1e-9)
     _assert_same(unrecorded, recorded)
+
+
+def _end(result, scenario):
+    """When the episode ended (s): its ticks (the panel settled, or
+    dwelled, after its arrival at ``completion_time``)."""
+    return result.ticks * scenario.time_step
 
 
 class _StoppedBySystem:
@@ -125,7 +131,7 @@ def test_a_systems_own_stop_after_the_end_leaves_the_episode_reached(
     runner = EpisodeRunner(scenario)
     runner.start_episode(0)
     monkeypatch.setattr(runner, "simulator", _StoppedBySystem(
-        runner.simulator, whole.completion_time - before_end))
+        runner.simulator, _end(whole, scenario) - before_end))
     runner.advance_to(scenario.task.time_limit)
     assert runner.status == status
     if status == "reached":

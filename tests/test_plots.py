@@ -17,8 +17,8 @@ def _result(episode, oes, series=None):
         ticks=5000, max_tracking_error=1e-4, status="reached",
         # Values near 1e6 with small differences: what made matplotlib
         # put a "+1e6" offset label on the axis.
-        thf_integral=1e6 + oes, tjerk_integral=2e6 + oes,
-        series=series or {})
+        thf_integral=1e6 + oes, tjerk_integral=2e6 + oes, overshoot=0.0,
+        time_outside=0.0, settling_time=0.0, series=series or {})
 
 
 @pytest.fixture

@@ -97,7 +97,8 @@ def test_tiny_reproduction_writes_every_figure(tiny_run):
     # Per run and tidy: one row per run and episode, units in the header;
     # the sensitivity numbers as numbers.
     runs = list(csv.DictReader(io.StringIO((out / "runs.csv").read_text())))
-    assert {"thf_N", "tjerk_m_s3", "completion_time_s"} <= set(runs[0])
+    assert {"thf_N_s", "tjerk_m_s2", "completion_time_s", "overshoot_m",
+            "time_outside_s", "settling_time_s"} <= set(runs[0])
     plan = ex.Plan(ex.PRESETS["tiny"])
     distinct = {dump_scenario(spec.scenario): spec.scenario.episodes
                 for spec in [*plan.stage_one(),

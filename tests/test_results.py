@@ -23,6 +23,8 @@ def _result(episode, oes, time=5.0, reached=True, samples=3, dim=3):
                          mean_alpha=0.4, ticks=5000, max_tracking_error=1e-4,
                          status="reached" if reached else "time limit",
                          thf_integral=0.002 * oes, tjerk_integral=0.003 * oes,
+                         overshoot=0.001 * episode, time_outside=0.0,
+                         settling_time=0.0 if reached else math.nan,
                          series=series)
 
 

@@ -162,3 +162,14 @@ def test_holm_by_hand():
     assert holm([0.9, 0.01]) == pytest.approx([0.9, 0.02])
     assert holm([0.9, 0.8]) == pytest.approx([1.0, 1.0])
     assert holm([]).size == 0
+
+
+def test_the_reports_intervals_of_positive_quantities_stay_positive():
+    # Skewed positive values whose t interval goes below zero.
+    from roledrake.experiments.why import _text
+    values = [0.001] * 9 + [10.0]
+    t_low = mean_ci(values).low
+    assert t_low < 0
+    for text in (_text(values), _text(values, ratio=True)):
+        low = float(text.split("[")[1].split(",")[0])
+        assert low > 0, text

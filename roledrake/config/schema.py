@@ -226,6 +226,10 @@ class MetricsConfig:
     jerk_scale: float = 30.0  # m/s^3
     jerk_signal: str = JerkSignal.COMMANDED.value
     form: str = MetricForm.INTEGRAL.value
+    # Weight of the precision term (overshoot / task.target_tolerance
+    # + time outside the allowed region + settling time, in s) added to
+    # OES and the reward; 0: precision is reported, not scored.
+    precision_weight: float = 0.0
 
 
 @dataclasses.dataclass

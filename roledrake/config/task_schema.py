@@ -27,8 +27,16 @@ class TaskConfig:
     # Axis-aligned box (m) of the low-restricted area.
     low_area_min: List[float] = _list(-0.3)
     low_area_max: List[float] = _list(1.2)
-    # The installation ends when the reference point is this close (m).
+    # The panel has arrived when the reference point is this close (m).
     target_tolerance: float = 0.01
+    # The installation ends once the panel has stayed that close for this
+    # long (s), so an overshoot past the target shows; 0 ends it on
+    # arrival (the paper's reading). 0.5 s: the target hold of
+    # center-out reaching studies (e.g. Gordon, Ghilardi & Ghez 1994).
+    settle_time: float = 0.5
+    # ... or this long (s) after its first arrival if it has not settled
+    # by then (its settling time is then missing).
+    max_dwell: float = 2.0
     # An episode that has not reached the target by then is cut off (s).
     time_limit: float = 30.0
     # Mass of the curtain-wall panel (kg).

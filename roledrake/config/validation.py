@@ -147,6 +147,9 @@ def _validate_task(task: TaskConfig, time_step: float) -> None:
     _require(task.target_tolerance < math.dist(task.start, task.target),
              "task.target_tolerance",
              "must be below the start's distance from the target")
+    _require(task.max_dwell >= task.settle_time, "task.max_dwell",
+             f"must be at least task.settle_time {task.settle_time} s, or "
+             f"no episode could settle (got {task.max_dwell})")
     _require(_ticks(task.time_limit, time_step) is not None,
              "task.time_limit",
              f"must be a whole number of ticks of time_step {time_step} s "

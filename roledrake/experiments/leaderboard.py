@@ -24,6 +24,8 @@ from roledrake.stats import Estimate, bootstrap_ci, holm, ratio_ci
 # name (roledrake.results.column: thf_N_s, ...).
 METRICS = (("oes", "OES"), ("thf_integral", "THF (N s)"),
            ("tjerk_integral", "TJerk (m/s^2)"),
+           ("overshoot", "overshoot (m)"), ("time_outside", "time outside (s)"),
+           ("settling_time", "settling time (s)"),
            ("completion_time", "time (s)"), ("violations", "violations"),
            ("oscillation_index", "oscillation index"),
            ("peak_force", "peak force (N)"))

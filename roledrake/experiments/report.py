@@ -29,6 +29,7 @@ from roledrake.experiments.presets import TASK_NAMES, Preset
 from roledrake.experiments.why import greedy_table, learning_table
 from roledrake.io import ResultSet, atomic_write_text, write_csv
 from roledrake.plots import Panel, plot_panels
+from roledrake.results import column
 from roledrake.progress import Progress
 from roledrake.stats import bootstrap_ci
 from roledrake.sweep import worker_pool
@@ -232,10 +233,10 @@ def runs_rows(study: Study) -> List[Dict[str, object]]:
                "other_settings": other}
         for number, episode in enumerate(result.episodes, start=1):
             rows.append({**run, "episode": number,
-                         "thf_N": episode["thf"],
-                         "tjerk_m_s3": episode["tjerk"],
-                         "oes": episode["oes"],
-                         "completion_time_s": episode["completion_time"],
+                         **{column(name): episode[name] for name in (
+                             "thf_integral", "tjerk_integral", "oes",
+                             "overshoot", "time_outside", "settling_time",
+                             "completion_time")},
                          "reached": int(episode["reached"]),
                          "violations": episode["violations"],
                          "mean_alpha_1": episode["mean_alpha"],

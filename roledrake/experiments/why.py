@@ -17,13 +17,15 @@ from roledrake.experiments.claims import fixed_vs_learned
 from roledrake.experiments.mechanism import SWITCH_WINDOW_STEPS
 from roledrake.experiments.plan import Study
 from roledrake.experiments.presets import TASK_NAMES
-from roledrake.stats import mean_ci
+from roledrake.stats import bootstrap_ci, geometric_mean_ci
 from roledrake.systems.metrics import scored_columns
 
 
-def _text(values, digits: int = 3) -> str:
-    """mean [95 % CI] of the finite values, or "–" when there are none."""
-    estimate = mean_ci(values)
+def _text(values, digits: int = 3, ratio: bool = False) -> str:
+    """mean [95 % BCa bootstrap CI] of the finite values (all of this
+    module's are positive: rates, shares, TJerk, OES), or their geometric
+    mean [95 % log-t CI] for a ``ratio``; "–" when there are none."""
+    estimate = (geometric_mean_ci if ratio else bootstrap_ci)(values)
     return "–" if estimate.n == 0 else estimate.text(digits)
 
 
@@ -77,7 +79,8 @@ def greedy_table(study: Study) -> List[Dict[str, str]]:
             "OES replayed / held": f"{_text(figure('oes_replayed'))} / "
                                    f"{_text(figure('oes_held'))}",
             "replay / greedy run OES": _text(
-                np.array(figure("oes_replayed")) / np.array(greedy_oes)),
+                np.array(figure("oes_replayed")) / np.array(greedy_oes),
+                ratio=True),
             "best fixed alpha_1": f"{best:g}",
             f"TJerk best fixed ({tjerk_name})":
                 _text(fixed_figure(best_fixed, tjerk_name)),

@@ -34,9 +34,11 @@ from roledrake.systems.human import (MIN_JERK_PEAK_ACCELERATION,
                                      felt_admittance, minimum_jerk,
                                      resolve_variant)
 from roledrake.systems.operator_planner import aim, first_plan, next_plan
-from roledrake.systems.metrics import (OUTSIDE, REACHED, THF, THF_INTEGRAL,
-                                       TICKS, TJERK, TJERK_INTEGRAL,
-                                       TOTAL_NAMES, VIOLATIONS, oes)
+from roledrake.systems.metrics import (
+    ARRIVAL_TIME, ARRIVED, IN_BAND, OUTSIDE, OVERSHOOT, REACHED,
+    SETTLED, SETTLING_TIME, STATE_SIZE, THF, THF_INTEGRAL, TICKS, TIME_OUTSIDE,
+    TJERK, TJERK_INTEGRAL, TOTAL_NAMES, TOTAL_STATE, VIOLATIONS, oes,
+    precision_cost, settle_ticks)
 
 
 def plain_comfortable_pace(distance: float, duration: float, mass: float,
@@ -233,7 +235,8 @@ class ReferenceMetrics(LeafSystem):
         self._f_h = self.DeclareVectorInputPort("f_h", n)
         self._jerk = self.DeclareVectorInputPort("jerk", n)
         self._panel = self.DeclareVectorInputPort("panel_state", 2 * n)
-        self._totals = self.DeclareDiscreteState(TJERK_INTEGRAL + 1)
+        self._totals = self.DeclareDiscreteState(STATE_SIZE)
+        self._settle = settle_ticks(geometry, time_step)
         self.DeclarePeriodicDiscreteUpdateEvent(time_step, 0.0, self._update)
         self.DeclareVectorOutputPort("oes", 1, self._calc_oes)
         self.DeclareVectorOutputPort("totals", len(TOTAL_NAMES),
@@ -262,7 +265,24 @@ class ReferenceMetrics(LeafSystem):
         if outside and totals[OUTSIDE] < 0.5:
             totals[VIOLATIONS] += 1
         totals[OUTSIDE] = float(outside)
+        totals[TIME_OUTSIDE] += self._h * outside
+        totals[OVERSHOOT] = max(totals[OVERSHOOT],
+                                float(np.dot(p - geometry.target,
+                                             geometry.axis)))
+        now = totals[TICKS] * self._h
         if np.linalg.norm(p - geometry.target) <= geometry.tolerance:
+            if totals[ARRIVED] < 0.5:
+                totals[ARRIVED], totals[ARRIVAL_TIME] = 1.0, now
+            totals[IN_BAND] += 1
+        else:
+            if totals[ARRIVED] > 0.5:
+                totals[SETTLING_TIME] = now + self._h - totals[ARRIVAL_TIME]
+            totals[IN_BAND] = 0.0
+        if totals[IN_BAND] >= self._settle:
+            totals[SETTLED] = 1.0
+        if totals[SETTLED] > 0.5 or (
+                totals[ARRIVED] > 0.5 and now + self._h - totals[ARRIVAL_TIME]
+                >= geometry.max_dwell - 0.5 * self._h):
             totals[REACHED] = 1.0
         totals[TICKS] += 1
         discrete_state.set_value(self._totals, totals)
@@ -270,17 +290,18 @@ class ReferenceMetrics(LeafSystem):
     def _oes(self, context):
         totals = context.get_discrete_state(self._totals).get_value()
         thf, tjerk = self._scored
-        return oes(totals[thf], totals[tjerk], self._config)
+        return oes(totals[thf], totals[tjerk], self._config, precision_cost(
+            totals[OVERSHOOT], totals[TIME_OUTSIDE], totals[SETTLING_TIME],
+            self._geometry))
 
     def _calc_oes(self, context, output):
         output.SetAtIndex(0, self._oes(context))
 
     def _calc_totals(self, context, output):
         totals = context.get_discrete_state(self._totals).get_value()
-        output.SetFromVector([totals[THF], totals[TJERK], self._oes(context),
-                              totals[VIOLATIONS], totals[REACHED],
-                              totals[TICKS], totals[THF_INTEGRAL],
-                              totals[TJERK_INTEGRAL]])
+        output.SetFromVector([self._oes(context) if name == "oes"
+                              else totals[TOTAL_STATE[name]]
+                              for name in TOTAL_NAMES])
 
 
 class ReferencePanelState(LeafSystem):

@@ -371,7 +371,7 @@ def write_run_set(out: Path, scenario: Scenario,
     from roledrake.io import ResultSet
     from roledrake.plots import plot_episode, plot_learning_curve
     from roledrake.task import TaskGeometry, phase_starts
-    from roledrake.visualization import save_recording
+    from roledrake.recording import save_recording
     out = Path(out)
     result_set = ResultSet(out)
     with result_set as staging:

@@ -1,45 +1,75 @@
 """Headless Meshcat: the scene, the operator, the human force, alpha_1,
-and HTML recording.
+and the recording of an episode.
 
 Meshcat is bound to localhost on a free port (never all interfaces). An
 episode recorded with :meth:`RunVisualizer.start_recording` becomes a
-self-contained HTML file with :func:`save_recording`, with an overlay of
-time, alpha_1 and |f_h| that follows the animation's clock.
+self-contained HTML file with :func:`roledrake.recording.save_recording`;
+:data:`LEGEND` names the colours drawn here.
 """
 
 from __future__ import annotations
 
-import json
 import logging
-from pathlib import Path
 
 import numpy as np
-from pydrake.geometry import (Box, Cylinder, Meshcat, MeshcatCone,
-                              MeshcatParams, MeshcatVisualizer,
+from pydrake.geometry import (Box, Cylinder, Meshcat, MeshcatAnimation,
+                              MeshcatCone, MeshcatParams, MeshcatVisualizer,
                               MeshcatVisualizerParams, Rgba, Sphere)
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 
 from roledrake.config import Scenario
-from roledrake.io import atomic_write_text
 from roledrake.station import Station
+from roledrake.station.scenery import FRAME, GLASS
 from roledrake.task import TaskGeometry
 
-# The force arrow: its shaft is ARROW_BASE + ARROW_SCALE |f_h| long (m, so
-# that the small forces of the insertion stay visible), with a head of
-# ARROW_HEAD (m), drawn over everything else; hidden below ARROW_HIDDEN (N).
-ARROW_BASE = 0.25
+# The force arrow starts at the operator's hands and points the way they
+# push: ARROW_SCALE (m per N) times |f_h|, kept within [ARROW_MIN,
+# ARROW_MAX] (m) and ARROW_FLOOR (m) clear of the floor, with a head of
+# ARROW_HEAD (m); drawn over everything else, hidden below ARROW_HIDDEN (N).
 ARROW_SCALE = 0.02
-ARROW_HEAD = 0.08
+ARROW_MIN = 0.25
+ARROW_MAX = 0.8
+ARROW_FLOOR = 0.05
+ARROW_HEAD = 0.1
 ARROW_HIDDEN = 0.5
 ROOT = "/roledrake"
+# One colour per meaning: each agent's share of the alpha_1 bar has that
+# agent's colour (the operator's green, the arm's orange of
+# roledrake_arm.urdf); the allowed regions of P are a neutral translucent.
 HUMAN_COLOUR = Rgba(0.1, 0.6, 0.3, 1.0)
-ROBOT_COLOUR = Rgba(0.2, 0.45, 0.85, 1.0)
+ROBOT_COLOUR = Rgba(0.96, 0.47, 0.05, 1.0)
 FORCE_COLOUR = Rgba(0.85, 0.1, 0.65, 1.0)
-ALPHA_BAR_HEIGHT = 1.0  # m, the bar's height at alpha_1 = 1
-# The operator holds the panel's back corner on the side it comes from
-# (-y on the arm), this far below P (m), and stands diagonally behind it,
-# clear of the robot.
+ALLOWED_COLOUR = Rgba(0.6, 0.6, 0.66, 0.18)
+MARKER_COLOUR = Rgba(0.1, 0.1, 0.12, 1.0)
+# The alpha_1 bar rides beside the panel's -y edge, at this offset from P
+# (m, world axes; in the camera's view to the right of the panel and the
+# operator, clear of the arm and the frame), ALPHA_BAR_HEIGHT (m) tall and
+# ALPHA_BAR_WIDTH (m) square.
+ALPHA_BAR_OFFSET = np.array([0.3, -0.9, -0.4])
+ALPHA_BAR_HEIGHT = 1.0
+ALPHA_BAR_WIDTH = 0.15
+# The recording's legend, one line per colour: (colour, mark, label).
+LEGEND = (
+    (HUMAN_COLOUR, "\u25a0",
+     "operator, and the human share \u03b1\u2081 (the bar's lower part)"),
+    (ROBOT_COLOUR, "\u25a0",
+     "robot arm, and the robot share 1 \u2212 \u03b1\u2081 (the bar's upper "
+     "part)"),
+    (FORCE_COLOUR, "\u27a4",
+     f"human force f_h, from the hands: {ARROW_SCALE:g} m per N, at least "
+     f"{ARROW_MIN:g} m, at most {ARROW_MAX:g} m; none below "
+     f"{ARROW_HIDDEN:g} N"),
+    (ALLOWED_COLOUR, "\u25a0",
+     "allowed region of the panel's point P: transport area, opening "
+     "corridor"),
+    (MARKER_COLOUR, "\u25cf", "start and target of P"),
+    (Rgba(*GLASS), "\u25a0", "panel"),
+    (Rgba(*FRAME), "\u25a0", "curtain-wall frame"),
+)
+# Replays of the recorded animation (Meshcat wants a count, not a flag):
+# hours of an installation of a few seconds.
+REPLAYS = 10000
 HANDLE_BELOW_P = 0.35
 HANDLE_SPREAD = 0.12
 FOREARM = 0.3  # m
@@ -79,14 +109,14 @@ def _world_points(station: Station, *points):
 
 def draw_task(meshcat: Meshcat, station: Station,
               geometry: TaskGeometry) -> None:
-    """Draws the low-restricted area, the opening, start and target."""
+    """Draws the allowed regions of P (the low-restricted area and the
+    opening's corridor), its start and its target."""
     low_min, low_max = _world_points(station, geometry.low_min,
                                      geometry.low_max)
     if station.dim == 1:
         low_min, low_max = low_min - [0, 0.4, 0.4], low_max + [0, 0.4, 0.4]
     size = low_max - low_min
-    meshcat.SetObject(f"{ROOT}/low_area", Box(*size),
-                      Rgba(0.2, 0.8, 0.3, 0.12))
+    meshcat.SetObject(f"{ROOT}/low_area", Box(*size), ALLOWED_COLOUR)
     meshcat.SetTransform(f"{ROOT}/low_area",
                          RigidTransform((low_min + low_max) / 2))
     entrance, target, start = _world_points(
@@ -95,13 +125,12 @@ def draw_task(meshcat: Meshcat, station: Station,
     length = geometry.corridor_end
     width = 2 * geometry.half_width
     meshcat.SetObject(f"{ROOT}/opening", Box(length, width, width),
-                      Rgba(0.9, 0.2, 0.2, 0.35))
+                      ALLOWED_COLOUR)
     rotation = RotationMatrix.MakeFromOneVector(axis, 0)
     meshcat.SetTransform(f"{ROOT}/opening", RigidTransform(
         rotation, entrance + axis * length / 2))
-    for name, point, colour in (("start", start, Rgba(0.2, 0.8, 0.3, 1)),
-                                ("target", target, Rgba(0.9, 0.2, 0.2, 1))):
-        meshcat.SetObject(f"{ROOT}/{name}", Sphere(0.02), colour)
+    for name, point in (("start", start), ("target", target)):
+        meshcat.SetObject(f"{ROOT}/{name}", Sphere(0.03), MARKER_COLOUR)
         meshcat.SetTransform(f"{ROOT}/{name}", RigidTransform(point))
 
 
@@ -148,14 +177,29 @@ def draw_operator(meshcat: Meshcat, path: str, handle_height: float,
         body + [0, 0, shoulder_height + 0.2]))
 
 
+def arrow_length(f, tail_height: float) -> float:
+    """The force arrow's length (m) for the force ``f`` (3, N) drawn from a
+    tail ``tail_height`` (m) above the floor: ARROW_SCALE |f|, within
+    [ARROW_MIN, ARROW_MAX], and shorter if need be (down to its head) to
+    keep its tip ARROW_FLOOR clear of the floor."""
+    magnitude = float(np.linalg.norm(f))
+    longest = ARROW_MAX
+    if f[2] < 0.0:
+        longest = min(longest, (tail_height - ARROW_FLOOR) * magnitude
+                      / -float(f[2]))
+    return min(max(ARROW_SCALE * magnitude, ARROW_MIN),
+               max(longest, ARROW_HEAD))
+
+
 class RoleVisualizer(LeafSystem):
     """Draws the operator at the panel's handle, the human force as an
-    arrow whose head touches the handle, and alpha_1 as a bar.
+    arrow from the handle, and alpha_1 as a bar beside the panel.
 
-    The bar stacks the human's share alpha_1 (green, the operator's
-    colour) under the robot's 1 - alpha_1 (blue); the force has a colour of
-    its own (magenta). While recording, each publish is kept in
-    :attr:`samples` (time s, alpha_1, |f_h| N) for the HTML overlay.
+    The bar stacks the human's share alpha_1 (the operator's green) under
+    the robot's 1 - alpha_1 (the arm's orange); the force has a colour of
+    its own (magenta), and its arrow the length :func:`arrow_length`.
+    While recording, each publish is kept in :attr:`samples` (time s,
+    alpha_1, |f_h| N) for the HTML overlay.
 
     Input ports:
         f_h: human force (n) N.
@@ -163,7 +207,7 @@ class RoleVisualizer(LeafSystem):
         panel_state: [p (n) m, v (n) m/s].
     """
 
-    def __init__(self, meshcat: Meshcat, station: Station, bar_position,
+    def __init__(self, meshcat: Meshcat, station: Station,
                  publish_period: float):
         super().__init__()
         self._meshcat = meshcat
@@ -182,29 +226,28 @@ class RoleVisualizer(LeafSystem):
                          - HANDLE_BELOW_P)
         draw_operator(meshcat, f"{ROOT}/human", handle_height,
                       behind=np.array([-1.0, -1.0, 0.0]) / np.sqrt(2))
-        # Shaft: a unit cylinder on z in [-1, 0], scaled to the length;
-        # head: a cone with its apex at the handle.
-        meshcat.SetObject(f"{ROOT}/force/shaft/unit", Cylinder(0.02, 1.0),
+        # The arrow's frame: at the handle, z along f_h. Shaft: a unit
+        # cylinder on z in [0, 1], scaled to the length; head: a cone
+        # whose apex is the frame "tip".
+        meshcat.SetObject(f"{ROOT}/force/shaft/unit", Cylinder(0.025, 1.0),
                           FORCE_COLOUR)
         meshcat.SetTransform(f"{ROOT}/force/shaft/unit",
-                             RigidTransform([0, 0, -0.5]))
-        meshcat.SetObject(f"{ROOT}/force/head",
-                          MeshcatCone(ARROW_HEAD, 0.05, 0.05), FORCE_COLOUR)
-        meshcat.SetTransform(f"{ROOT}/force/head", RigidTransform(
+                             RigidTransform([0, 0, 0.5]))
+        meshcat.SetObject(f"{ROOT}/force/tip/head",
+                          MeshcatCone(ARROW_HEAD, 0.06, 0.06), FORCE_COLOUR)
+        meshcat.SetTransform(f"{ROOT}/force/tip/head", RigidTransform(
             RotationMatrix.MakeXRotation(np.pi), [0, 0, 0]))
         # Drawn over everything, so the panel, the frame or the operator
         # never hide it.
-        for part in ("shaft/unit", "head"):
+        for part in ("shaft/unit", "tip/head"):
             mesh = f"{ROOT}/force/{part}/<object>"
             meshcat.SetProperty(mesh, "material.depthTest", False)
             meshcat.SetProperty(mesh, "renderOrder", 10.0)
-        self._bar_position = np.asarray(bar_position, float)
+        width = ALPHA_BAR_WIDTH
         for name, colour in (("human", HUMAN_COLOUR), ("robot", ROBOT_COLOUR)):
             path = f"{ROOT}/alpha/{name}/box"
-            meshcat.SetObject(path, Box(0.12, 0.12, 1.0), colour)
+            meshcat.SetObject(path, Box(width, width, 1.0), colour)
             meshcat.SetTransform(path, RigidTransform([0, 0, 0.5]))
-        meshcat.SetTransform(f"{ROOT}/alpha",
-                             RigidTransform(self._bar_position))
         self.DeclarePeriodicPublishEvent(publish_period, 0.0, self._publish)
 
     def set_recording(self, recording: bool, live: bool = False) -> None:
@@ -230,20 +273,22 @@ class RoleVisualizer(LeafSystem):
         magnitude = float(np.linalg.norm(f))
         rotation = (RotationMatrix.MakeFromOneVector(f / magnitude, 2)
                     if magnitude > 1e-6 else RotationMatrix())
+        length = arrow_length(f, handle[2])
         meshcat = self._meshcat
         meshcat.SetTransform(f"{ROOT}/human", RigidTransform(handle), time)
         meshcat.SetTransform(f"{ROOT}/force",
                              RigidTransform(rotation, handle), time)
         meshcat.SetProperty(f"{ROOT}/force", "visible",
                             magnitude > ARROW_HIDDEN, time)
-        meshcat.SetTransform(f"{ROOT}/force/shaft",
-                             RigidTransform([0, 0, -ARROW_HEAD]), time)
         meshcat.SetProperty(f"{ROOT}/force/shaft", "scale",
-                            [1.0, 1.0, ARROW_BASE + magnitude * ARROW_SCALE],
-                            time)
+                            [1.0, 1.0, length - ARROW_HEAD], time)
+        meshcat.SetTransform(f"{ROOT}/force/tip",
+                             RigidTransform([0, 0, length]), time)
         alpha = float(self._alpha.Eval(context)[0])
         human = max(alpha, 1e-3) * ALPHA_BAR_HEIGHT
         robot = max(1.0 - alpha, 1e-3) * ALPHA_BAR_HEIGHT
+        meshcat.SetTransform(f"{ROOT}/alpha",
+                             RigidTransform(p + ALPHA_BAR_OFFSET), time)
         meshcat.SetProperty(f"{ROOT}/alpha/human", "scale", [1, 1, human],
                             time)
         meshcat.SetTransform(f"{ROOT}/alpha/robot",
@@ -263,10 +308,15 @@ class RunVisualizer:
         self.roles = roles
 
     def start_recording(self, live: bool = False) -> None:
-        """Starts a fresh animation (an earlier one is discarded);
-        ``live``: the live scene moves too (a person is watching)."""
+        """Starts a fresh animation (an earlier one is discarded), which
+        replays in a loop; ``live``: the live scene moves too (a person
+        is watching)."""
         self.scene.DeleteRecording()
-        self.scene.StartRecording(set_transforms_while_recording=live)
+        animation = self.scene.StartRecording(
+            set_transforms_while_recording=live)
+        # Replayed in a loop: a single play is over before anyone looks.
+        animation.set_loop_mode(MeshcatAnimation.LoopMode.kLoopRepeat)
+        animation.set_repetitions(REPLAYS)
         self.roles.set_recording(True, live)
 
     def stop_recording(self) -> None:
@@ -286,10 +336,8 @@ def add_visualization(builder: DiagramBuilder, scenario: Scenario,
         builder, station.scene_graph, meshcat,
         MeshcatVisualizerParams(publish_period=period))
     draw_task(meshcat, station, geometry)
-    bar = _world_points(station, geometry.target)[0] + [0.3, 1.0,
-                                                                  0.4]
     roles = builder.AddNamedSystem("role_visualizer", RoleVisualizer(
-        meshcat, station, bar, period))
+        meshcat, station, period))
     builder.Connect(f_h_port, roles.GetInputPort("f_h"))
     builder.Connect(alpha_port, roles.GetInputPort("alpha"))
     builder.Connect(station.panel_state_output,
@@ -302,75 +350,3 @@ def add_visualization(builder: DiagramBuilder, scenario: Scenario,
     focus = (start + 2 * target) / 3
     meshcat.SetCameraPose(focus + [-1.3, -2.3, 2.4], focus)
     return RunVisualizer(meshcat, scene, roles)
-
-
-def _css(colour: Rgba) -> str:
-    return (f"rgb({round(255 * colour.r())}, {round(255 * colour.g())}, "
-            f"{round(255 * colour.b())})")
-
-
-# The overlay of the recording: time, alpha_1 and |f_h| read off the
-# samples at the animation's clock, and the colour key.
-_OVERLAY = """
-<div id="roledrake-overlay" style="position:absolute; top:10px; left:10px;
-  z-index:10; padding:8px 12px; background:rgba(255,255,255,0.85);
-  border-radius:6px; font:15px/1.5 sans-serif; color:#222;
-  pointer-events:none">
-  <div id="roledrake-readout" style="font-weight:bold">t = 0.00 s</div>
-  <div><span style="color:HUMAN">&#9632;</span> human share
-    &alpha;<sub>1</sub> &nbsp;<span style="color:ROBOT">&#9632;</span>
-    robot share 1 &minus; &alpha;<sub>1</sub></div>
-  <div><span style="color:FORCE">&#10148;</span> human force at the
-    handle</div>
-</div>
-<script>
-(function () {
-  const samples = SAMPLES;
-  const readout = document.getElementById("roledrake-readout");
-  function show() {
-    if (typeof viewer !== "undefined" && viewer.animator &&
-        samples.length) {
-      const t = viewer.animator.time || 0;
-      let low = 0, high = samples.length - 1;
-      while (low < high) {
-        const middle = (low + high + 1) >> 1;
-        if (samples[middle][0] <= t) { low = middle; }
-        else { high = middle - 1; }
-      }
-      const [time, alpha, force] = samples[low];
-      readout.textContent = "t = " + time.toFixed(2) + " s   \u03b1\u2081 = "
-        + alpha.toFixed(2) + "   |f_h| = " + force.toFixed(1) + " N";
-    }
-    window.requestAnimationFrame(show);
-  }
-  window.requestAnimationFrame(show);
-})();
-</script>
-"""
-
-
-def overlay_html(samples) -> str:
-    """The overlay's HTML for ``samples`` of (time s, alpha_1, |f_h| N)."""
-    data = json.dumps([[round(t, 4), round(a, 4), round(f, 2)]
-                       for t, a, f in samples])
-    return (_OVERLAY.replace("SAMPLES", data)
-            .replace("HUMAN", _css(HUMAN_COLOUR))
-            .replace("ROBOT", _css(ROBOT_COLOUR))
-            .replace("FORCE", _css(FORCE_COLOUR)))
-
-
-def save_recording(meshcat: Meshcat, path: Path, samples=()) -> Path:
-    """Writes Meshcat's scene and published animation as one HTML file,
-    with an overlay of time, alpha_1 and |f_h| synced to the animation
-    when ``samples`` (:attr:`RoleVisualizer.samples`) are given.
-
-    The file is written to a temporary name and renamed, so an existing
-    file at ``path`` is replaced whole or not at all.
-    """
-    path = Path(path)
-    html = meshcat.StaticHtml()
-    if samples:
-        end = html.rindex("</body>")
-        html = html[:end] + overlay_html(samples) + html[end:]
-    atomic_write_text(path, html)
-    return path

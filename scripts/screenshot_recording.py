@@ -37,8 +37,7 @@ def main() -> None:
         for time in args.times or (1.0, 4.0, duration):
             time = min(time, duration)
             page.evaluate(f"viewer.animator.pause(); "
-                          f"viewer.animator.seek({time}); "
-                          f"viewer.animator.display_progress({time})")
+                          f"viewer.animator.seek({time})")
             page.wait_for_timeout(800)
             out = f"{args.prefix}_{time:.1f}s.png"
             page.screenshot(path=out)

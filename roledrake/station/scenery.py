@@ -11,10 +11,10 @@ from pydrake.math import RigidTransform
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import RigidBody
 
-# Colours (RGBA).
-_GLASS = np.array([0.45, 0.68, 0.90, 0.35])
+# Colours (RGBA); the recording's legend names GLASS and FRAME.
+GLASS = np.array([0.45, 0.68, 0.90, 0.35])
 _ALUMINIUM = np.array([0.70, 0.72, 0.75, 1.0])
-_FRAME = np.array([0.42, 0.44, 0.47, 1.0])
+FRAME = np.array([0.42, 0.44, 0.47, 1.0])
 _SEAL = np.array([0.10, 0.10, 0.10, 1.0])
 _FLOOR = np.array([0.78, 0.78, 0.76, 1.0])
 _RAIL = np.array([0.30, 0.30, 0.32, 1.0])
@@ -32,7 +32,7 @@ def _add_panel_visuals(plant: MultibodyPlant, body: RigidBody,
     aluminium edge frame of a unitized panel."""
     thickness, width, height = size
     plant.RegisterVisualGeometry(body, X_BC, Box(thickness, width, height),
-                                 "panel_glass", _GLASS)
+                                 "panel_glass", GLASS)
     rim = min(0.06, 0.1 * min(width, height))
     proud = thickness + 0.004
     for name, y, z, w, h in (
@@ -68,11 +68,11 @@ def _add_curtain_wall_frame(plant: MultibodyPlant, entrance: np.ndarray,
         plant.RegisterVisualGeometry(
             world, RigidTransform([xc, yc + sign * (half_w + member / 2),
                                    top / 2]),
-            Box(depth, member, top), f"wall_mullion_{side}", _FRAME)
+            Box(depth, member, top), f"wall_mullion_{side}", FRAME)
     for side, sign in (("bottom", -1.0), ("top", 1.0)):
         plant.RegisterVisualGeometry(
             world, RigidTransform([xc, yc, zc + sign * (half_h + member / 2)]),
-            Box(depth, 2 * half_w, member), f"wall_transom_{side}", _FRAME)
+            Box(depth, 2 * half_w, member), f"wall_transom_{side}", FRAME)
     lip, lip_thickness = 0.035, 0.02  # back stop (m)
     xs = x1 + lip_thickness / 2
     for name, y, z, w, h in (

@@ -44,7 +44,8 @@ _STYLE = """
 
 # The readout follows the animation's time: the largest time of its
 # actions (Meshcat's seek moves the actions, not animator.time), and shows
-# the last sample at or before it. window.roledrakeOverlay.readout(t) is
+# the last sample at or before it (Meshcat interpolates the scene between
+# two samples). window.roledrakeOverlay.readout(t) is
 # the text at time t (s), for tests.
 _SCRIPT = """
 <script>

@@ -13,7 +13,8 @@ from typing import List, Optional
 from roledrake.checkpoint import (claim_checkpoint, path_collision,
                                   resolve_run, run_state, save_checkpoint)
 from roledrake.config import TASKS, dump_scenario, load_scenario
-from roledrake.guard import EXIT_FAILURE, Terminated, guarded
+from roledrake.guard import EXIT_FAILURE, Terminated, guarded, interruption
+from roledrake.io import check_writable
 
 DESCRIPTION = """\
 roledrake: Q-learning role allocation for physical human-robot cooperation
@@ -36,6 +37,12 @@ roledrake: Q-learning role allocation for physical human-robot cooperation
 
 Every error prints one line naming the problem and exits with status 2.
 """
+
+
+# --resume of the commands that keep their completed runs on Ctrl-C.
+RESUME = ("continue an interrupted run of this command: the runs kept in "
+          "its partial folder are read back, the others run (the same "
+          "options are needed, --workers aside)")
 
 
 class UsageError(ValueError):
@@ -152,6 +159,7 @@ def build_parser() -> argparse.ArgumentParser:
                           help="processes (default: %(default)s)")
     evaluate.add_argument("--out", type=Path, metavar="FILE",
                           help="default: RUN_DIR/evaluation.csv")
+    evaluate.add_argument("--resume", action="store_true", help=RESUME)
 
     reproduce = commands.add_parser(
         "reproduce", help="rerun the paper's six claims (Figs. 8-13)",
@@ -166,6 +174,7 @@ def build_parser() -> argparse.ArgumentParser:
                                     "full"))
     reproduce.add_argument("--workers", type=int, default=2)
     reproduce.add_argument("--out", type=Path, default=Path("reproduction"))
+    reproduce.add_argument("--resume", action="store_true", help=RESUME)
     oracle = commands.add_parser(
         "oracle", help="the room to win: the best phase schedule against "
                        "the best fixed role",
@@ -256,6 +265,7 @@ def build_parser() -> argparse.ArgumentParser:
                        help="run on the Dask cluster at ADDRESS "
                             "(tcp://host:8786) instead of a local pool")
     bench.add_argument("--out", type=_path, default=Path("bench"))
+    bench.add_argument("--resume", action="store_true", help=RESUME)
     bench.add_argument("--docs", type=_path, metavar="DIR",
                        help="also write DIR/leaderboard.md and the "
                             "figures to DIR/images (docs/bench.md)")
@@ -279,18 +289,6 @@ def _overrides(args) -> List[str]:
     return overrides
 
 
-def _check_writable(folder: Path, what: str) -> None:
-    """Refuses, before anything runs, a folder that cannot be written."""
-    import tempfile
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryFile(dir=folder):
-            pass
-    except OSError as error:
-        raise UsageError(f"{what} {str(folder)!r} cannot be written "
-                         f"({error.strerror})") from None
-
-
 def _check_workers(args) -> None:
     """Refuses fewer than one worker."""
     if args.workers < 1:
@@ -309,8 +307,8 @@ def _run_claimed(args) -> int:
     scenario, saved = resolve_run(args.checkpoint, args.resume, args.config,
                                   _overrides(args), args.task)
     if args.checkpoint is not None and saved is None:
-        _check_writable(args.checkpoint.parent, "checkpoint folder")
-    _check_writable(args.out, "output folder")
+        check_writable(args.checkpoint.parent, "checkpoint folder")
+    check_writable(args.out, "output folder")
     # Imported here so that `roledrake config` and `--help` stay quick.
     from roledrake.progress import Progress
     from roledrake.provenance import now, provenance
@@ -354,10 +352,7 @@ def _run_claimed(args) -> int:
     except (KeyboardInterrupt, Terminated) as signal_error:
         if len(results) == resumed:   # nothing new to write
             raise
-        partial = True
-        stopped_by = ("terminated (SIGTERM)"
-                      if isinstance(signal_error, Terminated)
-                      else "interrupted (Ctrl-C)")
+        partial, stopped_by = True, interruption(signal_error)
     finally:
         bar.close()
     # The files go to a staging folder and into args.out as one set
@@ -404,44 +399,13 @@ def _show(args) -> int:
 def _evaluate(args) -> int:
     if args.episodes < 1 or args.workers < 1:
         raise UsageError("--episodes and --workers must be at least 1")
-    from roledrake.evaluate import evaluate, evaluation_csv
-    from roledrake.io import ResultSet, atomic_write_text
-    from roledrake.progress import Progress
-    from roledrake.results import load
-    from roledrake.stats import bootstrap_ci
-
-    # Everything is checked before anything is simulated: the run folder
-    # (every file load reads; a bad one is refused naming it, and nothing
-    # is written) and where the evaluation goes.
-    default_out = args.out is None
-    out = args.run_dir / "evaluation.csv" if default_out else args.out
+    out = args.run_dir / "evaluation.csv" if args.out is None else args.out
     if out.is_dir():
         raise UsageError(f"--out {str(out)!r} is a folder; give the file "
                          f"to write, e.g. {str(out / 'evaluation.csv')!r}")
-    run = load(args.run_dir)
-    _check_writable(out.parent, "evaluation folder")
-    with Progress(len(args.seeds), "evaluate", unit="seed") as bar:
-        results = evaluate(run, args.seeds, args.episodes,
-                           workers=args.workers,
-                           on_done=lambda index: bar.update())
-    for seed, result in results.items():
-        oes = bootstrap_ci([episode["oes"] for episode in result.episodes])
-        reached = sum(bool(episode["reached"]) for episode in result.episodes)
-        print(f"seed {seed}: OES {oes.text()}, {reached}/{args.episodes} "
-              f"reached the target")
-    pooled = bootstrap_ci([episode["oes"] for result in results.values()
-                           for episode in result.episodes])
-    print(f"frozen policy of {args.run_dir} over {len(args.seeds)} seeds x "
-          f"{args.episodes} installations: OES {pooled.text()}")
-    text = evaluation_csv(results)
-    if default_out:
-        # Added to the run folder's set: its manifest lists it.
-        with ResultSet(args.run_dir, add=True) as staging:
-            atomic_write_text(staging / out.name, text)
-    else:
-        atomic_write_text(out, text)
-    print(f"  evaluation: {out}")
-    return 0
+    from roledrake.evaluate import evaluate_command
+    return evaluate_command(args.run_dir, args.seeds, args.episodes,
+                            args.workers, args.out, args.resume, args.argv)
 
 
 def _live(args) -> int:
@@ -452,7 +416,7 @@ def _live(args) -> int:
     if args.trials is not None and args.trials < 1:
         raise UsageError(f"--trials must be at least 1 (got {args.trials})")
     scenario = load_scenario(args.config, args.overrides, task=args.task)
-    _check_writable(args.out, "output folder")
+    check_writable(args.out, "output folder")
     from roledrake.live import LiveOptions, live_session
     return live_session(scenario, LiveOptions(
         source=args.source, mode=args.mode, out=args.out,
@@ -464,10 +428,10 @@ def _reproduce(args) -> int:
     _check_workers(args)
     from roledrake.experiments import PRESETS
     from roledrake.experiments.report import reproduce
-    _check_writable(args.out, "output folder")
-    reproduce(PRESETS[args.preset], args.workers, args.out,
-              f"roledrake reproduce --preset {args.preset}")
-    return 0
+    check_writable(args.out, "output folder")
+    return reproduce(PRESETS[args.preset], args.workers, args.out,
+                     f"roledrake reproduce --preset {args.preset}",
+                     args.resume, args.argv)
 
 
 def _bench(args) -> int:
@@ -475,16 +439,17 @@ def _bench(args) -> int:
     if args.timings is not None and not args.estimate:
         raise UsageError("--timings needs --estimate")
     from roledrake.experiments.bench_command import bench_command
-    _check_writable(args.out, "output folder")
+    check_writable(args.out, "output folder")
     return bench_command(args.preset, args.allocator, args.overrides,
                          args.workers, args.out, args.docs, args.scheduler,
-                         args.estimate, " ".join(args.argv), args.timings)
+                         args.estimate, args.argv, args.timings,
+                         args.resume)
 
 
 def _oracle(args) -> int:
     _check_workers(args)
     from roledrake.experiments.oracle_command import oracle_command
-    _check_writable(args.out, "output folder")
+    check_writable(args.out, "output folder")
     return oracle_command(list(dict.fromkeys(args.task or ["one_dof"])),
                           args.workers, args.out, " ".join(args.argv))
 

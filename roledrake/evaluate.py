@@ -7,17 +7,24 @@ reference line of the learning curve."""
 from __future__ import annotations
 
 import csv
+import hashlib
 import io
 import math
 from concurrent.futures import Executor
+from pathlib import Path
 from typing import Callable, Dict, Optional, Sequence, Tuple
 
 import numpy as np
 
-from roledrake.config import LearningMode, Scenario, load_scenario
+from roledrake.config import (LearningMode, Scenario, dump_scenario,
+                              load_scenario)
+from roledrake.io import ResultSet, atomic_write_text, check_writable
+from roledrake.partial import PartialStore
+from roledrake.progress import Progress
 from roledrake.results import (EPISODE_COLUMNS, EPISODE_FIELDS, RunResult,
-                               SavedRun)
-from roledrake.sweep import run_sweep
+                               SavedRun, load)
+from roledrake.stats import bootstrap_ci
+from roledrake.sweep import run_sweep, worker_pool
 
 
 def evaluation_scenario(scenario: Scenario, seed: int,
@@ -43,6 +50,52 @@ def evaluate(run: SavedRun, seeds: Sequence[int], episodes: int,
                         q_tables=[run.q_table] * len(scenarios),
                         on_done=on_done)
     return dict(zip(seeds, results))
+
+
+def evaluate_command(run_dir: Path, seeds: Sequence[int], episodes: int,
+                     workers: int, out: Optional[Path], resume: bool,
+                     argv: Sequence[str]) -> int:
+    """``roledrake evaluate``: scores the run folder's policy on ``seeds``
+    and writes ``out`` (default: evaluation.csv added to the run folder's
+    set), keeping each seed's run in ``<out without suffix>.partial``
+    until then (:mod:`roledrake.partial`); the exit status."""
+    # Everything is checked before anything is simulated: the run folder
+    # (every file load reads; a bad one is refused naming it, and nothing
+    # is written) and where the evaluation goes.
+    target = run_dir / "evaluation.csv" if out is None else out
+    run = load(run_dir)
+    check_writable(target.parent, "evaluation folder")
+    policy = hashlib.sha256(dump_scenario(run.scenario).encode()
+                            + np.ascontiguousarray(run.q_table).tobytes())
+    store = PartialStore(target.with_suffix(".partial"), "evaluate", {
+        "run": policy.hexdigest()[:16], "seeds": list(seeds),
+        "episodes": episodes}, resume)
+
+    def work() -> None:
+        with worker_pool(workers) as pool, Progress(
+                len(seeds), "evaluate", unit="seed") as bar:
+            results = evaluate(run, seeds, episodes,
+                               executor=store.executor(pool),
+                               on_done=lambda index: bar.update())
+        for seed, result in results.items():
+            oes = bootstrap_ci([e["oes"] for e in result.episodes])
+            reached = sum(bool(e["reached"]) for e in result.episodes)
+            print(f"seed {seed}: OES {oes.text()}, {reached}/{episodes} "
+                  f"reached the target")
+        pooled = bootstrap_ci([e["oes"] for result in results.values()
+                               for e in result.episodes])
+        print(f"frozen policy of {run_dir} over {len(seeds)} seeds x "
+              f"{episodes} installations: OES {pooled.text()}")
+        text = evaluation_csv(results)
+        if out is None:
+            # Added to the run folder's set: its manifest lists it.
+            with ResultSet(run_dir, add=True) as staging:
+                atomic_write_text(staging / target.name, text)
+        else:
+            atomic_write_text(target, text)
+        print(f"  evaluation: {target}")
+
+    return store.run(work, argv)
 
 
 def evaluation_csv(results: Dict[int, RunResult]) -> str:

@@ -21,9 +21,11 @@ EXIT_FAILURE = 2
 _LINE = 300  # characters of a message shown at most
 # What an interrupted command leaves, true of every command: results are
 # replaced only by a complete set (roledrake.io.ResultSet), so the
-# output folder holds the previous set, whole. (`roledrake run` catches
-# the interrupt itself and writes its completed episodes, marked partial;
-# its --checkpoint holds every finished episode.)
+# output folder holds the previous set, whole. (The commands that keep
+# their completed work catch the interrupt themselves: `roledrake run`
+# writes its completed episodes, marked partial; `bench`, `reproduce` and
+# `evaluate` keep their completed runs in a partial folder,
+# roledrake.partial.)
 _KEPT = ("the results already in the output folder are kept as they were "
          "(a command replaces them only with a complete set)")
 
@@ -48,12 +50,20 @@ def _first_line(text: str) -> str:
     return line if len(line) <= _LINE else line[:_LINE - 3] + "..."
 
 
+def interruption(error: BaseException) -> str:
+    """What stopped a command: "interrupted (Ctrl-C)" or "terminated
+    (SIGTERM)"."""
+    if isinstance(error, Terminated):
+        return "terminated (SIGTERM)"
+    return "interrupted (Ctrl-C)"
+
+
 def describe(error: BaseException) -> str:
     """The one line that reports ``error`` to the user."""
     if isinstance(error, KeyboardInterrupt) or signal.SIGINT in _received:
-        return f"interrupted (Ctrl-C); {_KEPT}"
+        return f"{interruption(KeyboardInterrupt())}; {_KEPT}"
     if isinstance(error, Terminated) or signal.SIGTERM in _received:
-        return f"terminated (SIGTERM); {_KEPT}"
+        return f"{interruption(Terminated())}; {_KEPT}"
     if isinstance(error, MemoryError):
         return ("out of memory: lower fuzzy.sets_per_signal, the number of "
                 "learning.actions or episodes")

@@ -59,6 +59,23 @@ def _umask() -> int:
     return mask
 
 
+def check_writable(folder: Union[str, Path], what: str) -> None:
+    """Makes ``folder`` and refuses it, before anything runs, when a file
+    cannot be written in it (``what`` names it in the message).
+
+    Raises:
+        ResultFileError: naming ``what``, the folder and the reason.
+    """
+    folder = Path(folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as error:
+        raise ResultFileError(f"{what} {str(folder)!r} cannot be written "
+                              f"({error.strerror})") from None
+
+
 def atomic_write_text(path: Union[str, Path], text: str) -> Path:
     """:func:`atomic_write_bytes` for UTF-8 text."""
     return atomic_write_bytes(path, text.encode("utf-8"))
@@ -215,7 +232,7 @@ class ResultSet:
     def __exit__(self, kind, error, trace) -> None:
         try:
             if error is None:
-                with _signals_deferred():
+                with signals_deferred():
                     self._commit()
         except OSError as failure:
             raise self._as_target(failure) from None
@@ -300,7 +317,7 @@ _HELD = (signal.SIGINT, signal.SIGTERM)
 
 
 @contextlib.contextmanager
-def _signals_deferred():
+def signals_deferred():
     """SIGINT and SIGTERM held back inside the block and handed, when it
     ends, to the handlers in place before (in the main thread; other
     threads cannot set handlers).

@@ -25,6 +25,7 @@ from roledrake.experiments.leaderboard import (leaderboard, leaderboard_csv,
                                                leaderboard_markdown,
                                                runs_csv)
 from roledrake.io import ResultSet, atomic_write_text
+from roledrake.partial import PARTIAL, PartialError, PartialStore
 from roledrake.progress import Progress
 from roledrake.sweep import worker_pool
 
@@ -84,31 +85,58 @@ def _estimates(preset_name: str, preset: BenchPreset, timing, workers: int
 def bench_command(preset_name: str, allocators: Sequence[str],
                   overrides: Sequence[str], workers: int, out: Path,
                   docs: Optional[Path], scheduler: Optional[str],
-                  only_estimate: bool, command: str,
-                  timings: Optional[Path] = None) -> int:
-    """The command; see ``roledrake bench --help``."""
+                  only_estimate: bool, argv: Sequence[str],
+                  timings: Optional[Path] = None,
+                  resume: bool = False) -> int:
+    """The command; see ``roledrake bench --help``. ``argv``: its command
+    line, for the page and the line that resumes it."""
     preset = BENCH_PRESETS[preset_name]
     preset = dataclasses.replace(preset, allocators=tuple(dict.fromkeys(
         [*preset.allocators, *allocators])))
     check_entries(preset, overrides)
     started = time.perf_counter()
-    if only_estimate and timings is not None:
-        for line in _estimates(preset_name, preset, fit_timing(
-                read_timing_table(timings)), workers):
-            print(line)
+    if only_estimate:
+        if resume:
+            raise PartialError("--resume: --estimate keeps no runs to "
+                               "continue")
+        _estimate(preset_name, preset, overrides, workers, scheduler,
+                  timings, started)
         return 0
-    with _executor(scheduler, workers) as executor:
-        if only_estimate:
+    store = PartialStore(out / PARTIAL, "bench", {
+        "preset": preset_name, "allocator": list(allocators),
+        "set": list(overrides)}, resume)
+    return store.run(lambda: _bench(
+        preset, overrides, workers, out, docs, scheduler, " ".join(argv),
+        started, store), argv)
+
+
+def _estimate(preset_name: str, preset: BenchPreset,
+              overrides: Sequence[str], workers: int,
+              scheduler: Optional[str], timings: Optional[Path],
+              started: float) -> None:
+    """Prints the preset's estimated cost, from ``timings`` or from run
+    times measured now."""
+    if timings is not None:
+        times = read_timing_table(timings)
+    else:
+        with _executor(scheduler, workers) as executor:
             times = calibrate(preset, executor, overrides)
-            for line in _estimates(preset_name, preset, fit_timing(times),
-                                   workers):
-                print(line)
-            print(f"  calibration wall time "
-                  f"{time.perf_counter() - started:.1f} s")
-            return 0
+    for line in _estimates(preset_name, preset, fit_timing(times),
+                           workers):
+        print(line)
+    if timings is None:
+        print(f"  calibration wall time "
+              f"{time.perf_counter() - started:.1f} s")
+
+
+def _bench(preset: BenchPreset, overrides: Sequence[str], workers: int,
+           out: Path, docs: Optional[Path], scheduler: Optional[str],
+           command: str, started: float, store: PartialStore) -> None:
+    """Runs the bench, keeping its runs in ``store``, and writes it."""
+    with _executor(scheduler, workers) as executor:
         with Progress(planned_installations(preset, overrides), "bench",
                       unit="installation") as bar:
-            result = run_bench(preset, overrides, executor,
+            result = run_bench(preset, overrides, store.executor(executor),
                                on_done=bar.update, on_reused=lambda path:
                                print(f"oracle: its search read from {path}"))
     wall = time.perf_counter() - started
@@ -161,7 +189,6 @@ def bench_command(preset_name: str, allocators: Sequence[str],
         page = docs / "leaderboard.md"
         atomic_write_text(page, files["leaderboard.md"])
         print(f"  leaderboard: {page}")
-    return 0
 
 
 def _page(table: str, timed: str, command: str) -> str:

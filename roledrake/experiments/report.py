@@ -4,6 +4,7 @@ and the text printed with them."""
 
 from __future__ import annotations
 
+import hashlib
 import sys
 import time
 import warnings
@@ -28,6 +29,7 @@ from roledrake.experiments.plan import (SERIES_EPISODES, Plan, Study,
 from roledrake.experiments.presets import TASK_NAMES, Preset
 from roledrake.experiments.why import greedy_table, learning_table
 from roledrake.io import ResultSet, atomic_write_text, write_csv
+from roledrake.partial import PARTIAL, PartialStore
 from roledrake.plots import Panel, plot_panels
 from roledrake.progress import Progress
 from roledrake.stats import bootstrap_ci
@@ -341,15 +343,27 @@ def write_report(study: Study, out: Path, command: str) -> List[Path]:
             if preset.sensitivity or name not in SENSITIVITY_FILES]
 
 
-def reproduce(preset: Preset, workers: int, out: Path, command: str) -> None:
-    """Runs the preset on ``workers`` processes, writes its report into
-    ``out`` (:func:`write_report`) and prints the compute and wall times
-    (s)."""
+def reproduce(preset: Preset, workers: int, out: Path, command: str,
+              resume: bool = False, argv: Sequence[str] = ()) -> int:
+    """Runs the preset on ``workers`` processes, keeping each run in
+    ``out/partial`` (:mod:`roledrake.partial`; ``resume`` continues it),
+    writes its report into ``out`` (:func:`write_report`) and prints the
+    compute and wall times (s); the exit status (2: interrupted, its runs
+    kept; ``argv`` is the command line named to resume)."""
+    store = PartialStore(out / PARTIAL, "reproduce", {
+        "preset": preset.name, "preset sizes": hashlib.sha256(
+            repr(preset).encode()).hexdigest()[:16]}, resume)
+    return store.run(lambda: _reproduce(preset, workers, out, command,
+                                        store), argv)
+
+
+def _reproduce(preset: Preset, workers: int, out: Path, command: str,
+               store: PartialStore) -> None:
     started = time.perf_counter()
     with worker_pool(workers) as pool, Progress(
             round(study_cost(Plan(preset)) / workers),
             f"reproduce {preset.name}", unit="s") as bar:
-        study = run_study(preset, pool,
+        study = run_study(preset, store.executor(pool),
                           lambda cost: bar.update(cost / workers))
     simulated = time.perf_counter() - started
     # The report goes to a staging folder and replaces the previous one

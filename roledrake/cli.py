@@ -31,6 +31,7 @@ roledrake: Q-learning role allocation for physical human-robot cooperation
   roledrake evaluate roledrake-results --seeds 10 11 12
                                   its learned policy, frozen, on new seeds
   roledrake reproduce --preset tiny             the paper's claims rerun
+  roledrake reproduce --preset tiny --resume    continue after Ctrl-C
   roledrake bench --preset tiny                 allocators on one bench
   roledrake oracle                the room to win on the 1-DOF model
   roledrake live --task one_dof   drive the panel yourself in the browser
@@ -148,7 +149,9 @@ def build_parser() -> argparse.ArgumentParser:
         "evaluate", help="score a run's learned policy frozen on new seeds",
         description="Runs the policy.npz of RUN_DIR greedily, without "
                     "learning (learning.mode=frozen), for --episodes "
-                    "installations per seed, and writes evaluation.csv.")
+                    "installations per seed, and writes evaluation.csv. "
+                    "Ctrl-C keeps the seeds done in evaluation.partial "
+                    "beside it, for --resume (exit status 2).")
     evaluate.add_argument("run_dir", type=Path, metavar="RUN_DIR")
     evaluate.add_argument("--seeds", type=int, nargs="+", required=True,
                           metavar="SEED")
@@ -168,7 +171,9 @@ def build_parser() -> argparse.ArgumentParser:
                     "(docs/reproduction.md, \"Time\": the measured "
                     "times). default: its oracles' searches are kept and "
                     "read back by the next run; sensitivity: longer; "
-                    "full: hours; tiny: under a minute, for tests.")
+                    "full: hours; tiny: under a minute, for tests. "
+                    "Ctrl-C keeps the runs completed in OUT/partial, for "
+                    "--resume (exit status 2).")
     reproduce.add_argument("--preset", default="default",
                            choices=("tiny", "default", "sensitivity",
                                     "full"))
@@ -241,7 +246,8 @@ def build_parser() -> argparse.ArgumentParser:
                     "for its measured time, with the oracle's search and "
                     "with its result file read back; --full: for a Dask "
                     "cluster (--scheduler), see its cost with --full "
-                    "--estimate.")
+                    "--estimate. Ctrl-C keeps the runs completed in "
+                    "OUT/partial, for --resume (exit status 2).")
     bench.add_argument("--preset", default="default",
                        choices=("tiny", "default", "full", "arm"))
     bench.add_argument("--full", dest="preset", action="store_const",

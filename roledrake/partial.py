@@ -89,9 +89,9 @@ def _restore(data, arrays: Sequence[np.ndarray]):
         return {_restore(key, arrays): _restore(item, arrays)
                 for key, item in data["~d"]}
     module, name = data["~c"].split(":")
-    kind = getattr(importlib.import_module(module), name, None)
-    if not module.startswith("roledrake.") or not dataclasses.is_dataclass(
-            kind):
+    kind = (getattr(importlib.import_module(module), name, None)
+            if module.startswith("roledrake.") else None)
+    if not dataclasses.is_dataclass(kind):
         raise ValueError(f"{data['~c']} is not a roledrake result")
     return kind(**{key: _restore(item, arrays)
                    for key, item in data["fields"].items()})
@@ -103,13 +103,13 @@ def unit_identity(fn: Callable, args: tuple, kwargs: dict
     cannot be kept (a function without a name, an argument that is not
     plain data)."""
     name = getattr(fn, "__qualname__", None)
+    if name is None:
+        return None
     arrays: List[np.ndarray] = []
     try:
         text = json.dumps([f"{fn.__module__}.{name}",
                            _plain(args, arrays), _plain(kwargs, arrays)])
     except TypeError:
-        return None
-    if name is None:
         return None
     digest = hashlib.sha256(text.encode())
     for array in arrays:
@@ -136,7 +136,8 @@ def decode_unit(data: bytes):
 
 
 def _code() -> str:
-    # Imported here: the fingerprint reads every module of the package.
+    # Imported here: roledrake.experiments is slow to import, and evaluate
+    # needs only this of it.
     from roledrake.experiments.oracle_cache import code_fingerprint
     return code_fingerprint()[:16]
 
@@ -223,7 +224,10 @@ class PartialStore:
 
     def put(self, identity: str, value) -> None:
         """Keeps ``value`` as the result of a unit (ignored once closed)."""
-        data = encode_unit(value)
+        try:
+            data = encode_unit(value)
+        except TypeError:
+            return   # not plain data: it runs again on a resume
         with self._lock:
             if self._closed:
                 return

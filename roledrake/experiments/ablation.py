@@ -3,7 +3,7 @@ bench's output (``scripts/ablation_table.py``).
 
 Each variant of :data:`~roledrake.experiments.bench.PAPER_ABLATION` adds
 one change to the row before it (the first is the literal ``q_learning``).
-Per row: the mean OES with its 95 % t interval and the geometric-mean
+Per row: the mean OES with its 95 % BCa bootstrap interval and the geometric-mean
 ratio to the best fixed role, both read from ``leaderboard.csv``, and the
 ratio to the previous row, paired per held-out unit (operator, seed: the
 mean OES of its installations) from ``runs.csv``

@@ -273,8 +273,9 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--out", type=_path, default=Path("bench"))
     bench.add_argument("--resume", action="store_true", help=RESUME)
     bench.add_argument("--docs", type=_path, metavar="DIR",
-                       help="also write DIR/leaderboard.md and the "
-                            "figures to DIR/images (docs/bench.md)")
+                       help="write the figures to DIR/images instead "
+                            "of OUT, for pages that show them "
+                            "(docs/bench.md)")
     return parser
 
 

@@ -185,14 +185,11 @@ def _bench(preset: BenchPreset, overrides: Sequence[str], workers: int,
     for quantity in skipped:
         print(f"  figure skipped: {figure_name(quantity)} (every value is "
               f"0)")
-    if docs is not None:
-        page = docs / "leaderboard.md"
-        atomic_write_text(page, files["leaderboard.md"])
-        print(f"  leaderboard: {page}")
 
 
 def _page(table: str, timed: str, command: str) -> str:
-    """docs/leaderboard.md: written by the command, never by hand."""
+    """The board's page, leaderboard.md: written by the command, never by
+    hand."""
     return (f"# Leaderboard\n\nWritten by `{command}` "
             f"(protocol and population: `docs/bench.md`); do not edit by "
             f"hand.\n\n{timed}.\n\n{table}\nFigures per column: "

@@ -35,8 +35,9 @@ MIN_REALTIME_RATE = 0.9
 CALIBRATION = 1.0
 
 
-class LiveRefused(RuntimeError):
-    """The session cannot run live (printed as one line, exit 2)."""
+class LiveRefused(ValueError):
+    """The session cannot run live (printed as one line, exit 2, as the
+    user's other errors)."""
 
 
 @dataclasses.dataclass

@@ -1,0 +1,227 @@
+"""Regenerates every figure and generated table that docs/ shows, and
+writes docs/images/manifest.json: each figure with the command that made
+it and the roledrake commit it was made at.
+
+Each entry below runs roledrake's own commands (or a script of scripts/)
+into a fresh temporary folder and copies the figures it names into
+docs/images/; a table is rewritten in its page between its markers by
+the command named. The quick entries (about 3 min on 2 cores) are the
+ones tests/test_figures.py regenerates and compares with the committed
+figures; the rest run the bench (about 20 min), the learning curves, the
+reproduction (about 30 min) and Stable-Baselines3's PPO (only with the
+``rl`` extra installed; skipped with a line otherwise).
+
+Run: python scripts/regenerate_figures.py [--quick] [--only NAME ...]
+                                          [--images DIR] [--workers N]
+``--record NAME --made-at COMMIT`` lists in the manifest the figures of
+entry NAME that its command made outside this script (at COMMIT).
+"""
+
+import argparse
+import dataclasses
+import importlib.util
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Callable, Dict, List, Sequence, Tuple
+
+ROOT = Path(__file__).resolve().parents[1]
+IMAGES = ROOT / "docs" / "images"
+MANIFEST = "manifest.json"
+# The page whose claims table the reproduction rewrites.
+REPRODUCTION_PAGE = ROOT / "docs" / "reproduction.md"
+ROLEDRAKE = (sys.executable, "-m", "roledrake")
+
+
+@dataclasses.dataclass
+class Entry:
+    """One generator: ``run(tmp, images, workers)`` makes ``figures``
+    (names in docs/images, or glob patterns: the bench draws no figure
+    of a column that is 0 throughout) with the shell ``command`` shown in
+    the manifest; ``quick`` ones take seconds to a minute or two."""
+
+    name: str
+    command: str
+    figures: Tuple[str, ...]
+    run: Callable[[Path, Path, int], None]
+    quick: bool = False
+    needs: str = ""   # a module that must be importable, else skipped
+
+
+def _call(*args: str) -> None:
+    """Runs a command from the repository's root; stops on failure."""
+    print("  $", " ".join(str(a) for a in args), flush=True)
+    subprocess.run(args, cwd=ROOT, check=True,
+                   env=dict(os.environ, PYTHONPATH=str(ROOT)))
+
+
+def _copy(folder: Path, images: Path, pairs: Sequence[Tuple[str, str]]):
+    for source, target in pairs:
+        shutil.copyfile(folder / source, images / target)
+
+
+def _one_dof_run(tmp: Path, images: Path, workers: int) -> None:
+    _call(*ROLEDRAKE, "run", "--task", "one_dof", "--no-record", "--quiet",
+          "--out", str(tmp))
+    _copy(tmp, images, (("learning_curve.png", "learning_curve_one_dof.png"),
+                        ("last_episode.png", "last_episode_one_dof.png")))
+
+
+def _tiny_reproduction(tmp: Path, images: Path, workers: int) -> None:
+    _call(*ROLEDRAKE, "reproduce", "--preset", "tiny", "--workers",
+          str(workers), "--out", str(tmp))
+    _copy(tmp, images, ((f"{stem}.png", f"tiny_{stem}.png") for stem in (
+        "fig08_oes", "fig09_completion_time", "fig13_weights")))
+
+
+def _recording(tmp: Path, images: Path, workers: int) -> None:
+    _call(*ROLEDRAKE, "run", "--episodes", "1", "--quiet", "--out",
+          str(tmp))
+    _call(sys.executable, "scripts/screenshot_recording.py",
+          str(tmp / "recording.html"), str(images / "recording"), "2.0",
+          "6.5")
+
+
+def _live(tmp: Path, images: Path, workers: int) -> None:
+    _call(sys.executable, "scripts/screenshot_live.py", str(tmp / "live"),
+          str(images / "live.png"))
+
+
+def _bench(tmp: Path, images: Path, workers: int) -> None:
+    _call(*ROLEDRAKE, "bench", "--workers", str(workers), "--out",
+          "docs/bench_results", "--docs", str(images.parent))
+    _call(sys.executable, "scripts/ablation_table.py", "docs/bench_results")
+
+
+def _learning_curves(tmp: Path, images: Path, workers: int) -> None:
+    _call(sys.executable, "scripts/learning_curves.py", "--workers",
+          str(workers), "--figure", str(images / "learning_curves.png"))
+
+
+def _reproduction(tmp: Path, images: Path, workers: int) -> None:
+    _call(sys.executable, "scripts/reproduce.py", "--workers", str(workers),
+          "--out", str(tmp / "reproduction"), "--update",
+          str(REPRODUCTION_PAGE))
+
+
+def _ppo(tmp: Path, images: Path, workers: int) -> None:
+    _call(sys.executable, "scripts/train_sb3.py", "--workers", str(workers),
+          "--out", str(tmp / "ppo"), "--figure",
+          str(images / "rl_ppo_curve.png"))
+
+
+ENTRIES = (
+    Entry("one_dof_run", "roledrake run --task one_dof",
+          ("learning_curve_one_dof.png", "last_episode_one_dof.png"),
+          _one_dof_run, quick=True),
+    Entry("tiny_reproduction", "roledrake reproduce --preset tiny",
+          ("tiny_fig08_oes.png", "tiny_fig09_completion_time.png",
+           "tiny_fig13_weights.png"), _tiny_reproduction, quick=True),
+    Entry("recording", "roledrake run --episodes 1, then "
+          "scripts/screenshot_recording.py recording.html at 2.0 and 6.5 s",
+          ("recording_2.0s.png", "recording_6.5s.png"), _recording,
+          quick=True, needs="playwright"),
+    Entry("live", "scripts/screenshot_live.py (roledrake live --task "
+          "one_dof, driven by the keyboard in headless Chromium)",
+          ("live.png",), _live, quick=True, needs="playwright"),
+    Entry("bench", "roledrake bench --out docs/bench_results --docs docs; "
+          "scripts/ablation_table.py docs/bench_results (the table of "
+          "docs/allocators.md)", ("bench_*.png",), _bench),
+    Entry("learning_curves", "scripts/learning_curves.py",
+          ("learning_curves.png",), _learning_curves),
+    Entry("reproduction", "scripts/reproduce.py --update (the claims "
+          "table of the reproduction page)", (), _reproduction),
+    Entry("ppo", "scripts/train_sb3.py (the rl extra)",
+          ("rl_ppo_curve.png",), _ppo, needs="stable_baselines3"),
+)
+
+
+def commit() -> str:
+    """The checkout's commit (with "+changes" if its files differ)."""
+    def git(*args):
+        return subprocess.run(("git", *args), cwd=ROOT, text=True,
+                              capture_output=True).stdout.strip()
+    head = git("rev-parse", "HEAD") or "unknown"
+    return head + ("+changes" if git("status", "--porcelain",
+                                     "roledrake") else "")
+
+
+def read_manifest(images: Path) -> Dict[str, Dict[str, str]]:
+    path = images / MANIFEST
+    return json.loads(path.read_text()) if path.is_file() else {}
+
+
+def regenerate(entries: Sequence[Entry], images: Path, workers: int
+               ) -> List[str]:
+    """Runs ``entries`` and updates the manifest; the names of the
+    entries skipped (a missing module)."""
+    manifest, skipped = read_manifest(images), []
+    for entry in entries:
+        if entry.needs and importlib.util.find_spec(entry.needs) is None:
+            print(f"{entry.name}: skipped ({entry.needs} is not "
+                  f"installed)")
+            skipped.append(entry.name)
+            continue
+        print(f"{entry.name}: {entry.command}", flush=True)
+        started = time.perf_counter()
+        before = {path.name: path.stat().st_mtime_ns
+                  for path in images.glob("*.png")}
+        with tempfile.TemporaryDirectory() as tmp:
+            entry.run(Path(tmp), images, workers)
+        made = commit()
+        for pattern in entry.figures:
+            # Only the figures this run wrote (not an older one left over).
+            found = sorted(path for path in images.glob(pattern)
+                           if path.stat().st_mtime_ns != before.get(
+                               path.name))
+            if not found:
+                raise SystemExit(f"{entry.name}: {pattern} was not made")
+            for figure in found:
+                manifest[figure.name] = {"command": entry.command,
+                                         "made_at": made}
+        print(f"  {time.perf_counter() - started:.0f} s", flush=True)
+        write_manifest(images, manifest)
+    return skipped
+
+
+def write_manifest(images: Path, manifest: Dict[str, Dict[str, str]]):
+    (images / MANIFEST).write_text(json.dumps(manifest, indent=1,
+                                              sort_keys=True) + "\n")
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true",
+                        help="only the entries that take a minute or two")
+    parser.add_argument("--only", nargs="+", metavar="NAME",
+                        choices=[entry.name for entry in ENTRIES])
+    parser.add_argument("--images", type=Path, default=IMAGES)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--record", metavar="NAME",
+                        choices=[entry.name for entry in ENTRIES])
+    parser.add_argument("--made-at", metavar="COMMIT")
+    args = parser.parse_args()
+    if args.record:
+        entry = next(e for e in ENTRIES if e.name == args.record)
+        manifest = read_manifest(args.images)
+        for pattern in entry.figures:
+            for figure in sorted(args.images.glob(pattern)):
+                manifest[figure.name] = {"command": entry.command,
+                                         "made_at": args.made_at or commit()}
+        write_manifest(args.images, manifest)
+        return 0
+    entries = [entry for entry in ENTRIES
+               if (not args.quick or entry.quick)
+               and (not args.only or entry.name in args.only)]
+    args.images.mkdir(parents=True, exist_ok=True)
+    regenerate(entries, args.images.resolve(), args.workers)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

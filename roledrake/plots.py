@@ -170,7 +170,6 @@ class Panel:
     bars: Dict[str, Tuple[float, float, float]] = dataclasses.field(
         default_factory=dict)
     markers: bool = False
-    log_y: bool = False
     ylim: Optional[Tuple[float, float]] = None
     lines: Dict[str, float] = dataclasses.field(default_factory=dict)
     empty: str = "no data"
@@ -225,8 +224,6 @@ def plot_panels(panels: Sequence[Panel], path: Path, title: str,
         ax.set_title(panel.title)
         ax.set_xlabel(panel.xlabel)
         ax.set_ylabel(panel.ylabel)
-        if panel.log_y and finite:
-            ax.set_yscale("log")
         if panel.ylim is not None:
             ax.set_ylim(*panel.ylim)
         ax.grid(alpha=0.3)

@@ -127,10 +127,10 @@ def curve_figure(rows, board, path: Path) -> None:
         ax.axhline(board.estimates[name]["oes"].mean, ls=style, color="k"
                    if name == ENTRY else "tab:red",
                    label=f"{name}, held-out mean")
-    ax.set(xlabel="environment steps (10 ms each)", ylabel="OES",
+    ax.set(xlabel="environment steps (10 ms each)",
+           ylabel="OES (lower is better)",
            title=f"PPO on RoleAllocation-v0 ({len(set(r[1] for r in rows))}"
                  f" operators)")
-    ax.set_yscale("log")
     ax.legend(fontsize=8)
     figure.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)

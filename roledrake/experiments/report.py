@@ -150,8 +150,8 @@ def fixed_figure(study: Study, out: Path) -> None:
         cells = plan.cells(task, algorithm)
         learned, fixed = fixed_vs_learned(study, cells, algorithm)
         panel = panels.setdefault(task, Panel(
-            TASK_NAMES[task], "role", "OES per installation",
-            log_y=True))
+            TASK_NAMES[task], "role", "OES per installation (lower is "
+            "better)"))
         entries = {f"fixed {role:g}": values
                    for role, values in fixed.items()}
         entries[f"learned ({ALGORITHM_LABELS[algorithm]})"] = learned

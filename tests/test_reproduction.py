@@ -149,6 +149,15 @@ def test_tiny_claims_table_has_all_six_claims(tiny_run):
                      flags=re.M)
     assert re.search(r"^\| 5 \(fig12\S* \| 1-DOF \| fuzzy", table,
                      flags=re.M)
+    # The amended learner's claims 3 and 5, labelled, beside the paper's
+    # rows (which stay on the literal learner's figures).
+    for claim in (3, 5):
+        assert re.search(rf"^\| {claim} \(amended: q_learning \+ smooth "
+                         r"\+ 1 s horizon \+ delta\) \| 1-DOF \| crisp \| "
+                         r"2 \|.*\| (holds|refuted|inconclusive)[^|]* \|$",
+                         table, flags=re.M)
+        assert re.search(rf"^\| {claim} \(fig\S+\.png\) \| 1-DOF \| crisp "
+                         r"\| 2 \|", table, flags=re.M)
     # The room-to-win reference (the preset's oracle) has its own row.
     assert re.search(r"^\| oracle \(reference\) \| 1-DOF \| phase "
                      r"schedule \| 2 \|.*\| (room to win|no room shown|"

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Dict, List, Sequence, Tuple, Union
+from typing import Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -17,7 +17,7 @@ from roledrake.experiments.analysis import (curves, episode_values,
                                             window_mean, window_text,
                                             windows)
 from roledrake.experiments.oracle import OracleResult, schedule_text
-from roledrake.experiments.plan import Cell, RunSpec, Study
+from roledrake.experiments.plan import AMENDED_NAME, Cell, RunSpec, Study
 from roledrake.experiments.presets import FIXED_ROLES, TASK_NAMES
 from roledrake.stats import (Estimate, bootstrap_ci, mean_ci,
                              paired_difference, pearson, plateau_test,
@@ -34,7 +34,8 @@ FIGURES = {1: "fig08_oes", 2: "fig09_completion_time", 3: "fig10_alpha",
 @dataclasses.dataclass
 class ClaimRow:
     """One row of the claims table (``claim`` "oracle" for the room-to-win
-    reference)."""
+    reference, :func:`amended_label` for the amended learner's rows, which
+    no figure draws: ``figure`` empty)."""
 
     claim: Union[int, str]
     figure: str
@@ -138,6 +139,13 @@ def verdict_rules(episodes: int, initial_role: float,
            "slopes over runs of THF(w1) < 0 and TJerk(w1) > 0; best at "
            "0.5: every other w1's paired equal-weight OES - OES(w1 = 0.5) "
            "> 0 (inconclusive without an interval, i.e. one seed)",
+        "amended": f"claims 3 and 5 of the amended learner ({AMENDED_NAME}"
+                   "; the bench's ablation of the paper's method, its last "
+                   "entry, chosen because it carries every change, not by "
+                   "its score): the rules of claims 3 and 5 on the crisp "
+                   "table's operators and seeds, claim 5 against the same "
+                   "fixed-role runs as the literal row (step role "
+                   "transitions)",
         "oracle": "(not a claim) a reference that is told the task phase "
                   f"(transport; approach = within {APPROACH_DISTANCE:g} m "
                   "of the entrance; insertion = inside the opening; phases "
@@ -224,27 +232,35 @@ def claim_4(study: Study, specs: Sequence[RunSpec]) -> Tuple[str, str, dict]:
     return measured, verdict, {}
 
 
-def fixed_vs_learned(study: Study, cells: Sequence[Cell], algorithm: str
+def fixed_vs_learned(study: Study, cells: Sequence[Cell], algorithm: str,
+                     learned_cells: Optional[Sequence[Cell]] = None
                      ) -> Tuple[np.ndarray, Dict[float, np.ndarray]]:
     """Mean OES per cell of the frozen learned policy and of each fixed
-    role, over the evaluation episodes."""
+    role, over the evaluation episodes; the learned policies are those of
+    ``learned_cells`` when given (paired with ``cells`` in order, e.g. the
+    amended learner's cells against the literal cells' fixed roles)."""
     plan = study.plan
     learned = np.array([np.mean(episode_values(
-        study[plan.frozen(cell, algorithm)], "oes")) for cell in cells])
+        study[plan.frozen(cell, algorithm)], "oes"))
+        for cell in (cells if learned_cells is None else learned_cells)])
     fixed = {role: np.array([np.mean(episode_values(
         study[plan.fixed(cell, role)], "oes")) for cell in cells])
         for role in FIXED_ROLES}
     return learned, fixed
 
 
-def claim_5(study: Study, cells: Sequence[Cell], algorithm: str
+def claim_5(study: Study, cells: Sequence[Cell], algorithm: str,
+            learned_cells: Optional[Sequence[Cell]] = None
             ) -> Tuple[str, str, dict]:
     """Learned role beats every fixed role (Fig. 12): per fixed role the
     paired OES ratio fixed / learned (geometric mean, t interval of the
     log ratios, as on the bench's board), and the learned policy's ratio
     to the best fixed role as the task's oracle chose it on training
-    units (in hindsight when the study has no oracle on the task)."""
-    learned, fixed = fixed_vs_learned(study, cells, algorithm)
+    units (in hindsight when the study has no oracle on the task); the
+    learned policies of ``learned_cells`` when given
+    (:func:`fixed_vs_learned`)."""
+    learned, fixed = fixed_vs_learned(study, cells, algorithm,
+                                      learned_cells)
     ratios = {role: ratio_ci(values, learned)
               for role, values in fixed.items()}
     oracle = next((o for o in study.oracles if o.task == cells[0].task),
@@ -336,8 +352,33 @@ def oracle_claim(result: OracleResult) -> Tuple[str, str]:
     return measured, verdict
 
 
+def amended_label(claim: int) -> str:
+    """The claim column of the amended learner's row of ``claim``."""
+    return f"{claim} (amended: {AMENDED_NAME})"
+
+
+def amended_row(study: Study, claim: int, task: str) -> ClaimRow:
+    """Claim 3 or 5 of the amended learner on ``task``, by the literal
+    row's rule, on the crisp cells' operators and seeds; claim 5 against
+    the literal cells' fixed-role runs."""
+    plan = study.plan
+    cells = plan.amended_cells(task)
+    if claim == 3:
+        result = claim_3(study, [plan.learn(cell) for cell in cells])
+    elif claim == 5:
+        result = claim_5(study, plan.cells(task), AllocatorAlgorithm.CRISP,
+                         learned_cells=cells)
+    else:
+        raise ValueError(f"no amended row of claim {claim}")
+    measured, verdict, _ = result
+    return ClaimRow(amended_label(claim), "", TASK_NAMES[task],
+                    AllocatorAlgorithm.CRISP.value, STATEMENTS[claim],
+                    measured, verdict, len(cells))
+
+
 def claims_table(study: Study) -> List[ClaimRow]:
-    """Every claim on every task and allocator the study ran."""
+    """Every claim on every task and allocator the study ran, with the
+    amended learner's claims 3 and 5 after the literal rows of each."""
     plan = study.plan
     rows = []
 
@@ -353,9 +394,12 @@ def claims_table(study: Study) -> List[ClaimRow]:
             specs = [plan.learn(cell, algorithm)
                      for cell in plan.cells(task, algorithm)]
             add(claim, task, algorithm, function(study, specs), len(specs))
+        if claim == 3:
+            rows += [amended_row(study, 3, task) for task in plan.tasks()]
     for algorithm, task in plan.main_groups():
         cells = plan.cells(task, algorithm)
         add(5, task, algorithm, claim_5(study, cells, algorithm), len(cells))
+    rows += [amended_row(study, 5, task) for task in plan.tasks()]
     add(6, plan.preset.w1_task, AllocatorAlgorithm.CRISP, claim_6(study),
         len(plan.preset.w1_seeds))
     for oracle in study.oracles:

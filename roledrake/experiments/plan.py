@@ -22,6 +22,7 @@ from roledrake.config import (TASKS, AllocatorAlgorithm, ConfigError,
                               LearningMode, OperatorVariant, Scenario,
                               dump_scenario, load_scenario,
                               load_scenario_text)
+from roledrake.experiments.bench import PAPER_ABLATION
 from roledrake.experiments.mechanism import (LearningTrace, learning_trace,
                                              switch_counterfactual)
 from roledrake.experiments.oracle import (OracleResult, installations_left,
@@ -34,6 +35,10 @@ SERIES_EPISODES = 5
 # Rough cost of one simulated episode (s of compute), to start long runs
 # first.
 EPISODE_COST = {"arm": 5.0, "one_dof": 1.5}
+# The amended variant of the paper's learner beside the literal one on
+# claims 3 and 5: the last cumulative entry of the bench's ablation, the
+# one that carries every change (chosen for that, not by its score).
+AMENDED_NAME, AMENDED_OVERRIDES = PAPER_ABLATION[-1]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -132,6 +137,19 @@ class Plan:
         return [(algorithm, task) for algorithm in AllocatorAlgorithm
                 for task in self.tasks(algorithm)]
 
+    def amended_cells(self, task: str) -> List[Cell]:
+        """The crisp cells of ``task`` (same operators and seeds) with the
+        amended learner's overrides (:data:`AMENDED_OVERRIDES`)."""
+        return [dataclasses.replace(cell, extra=(*cell.extra,
+                                                 *AMENDED_OVERRIDES))
+                for cell in self.cells(task)]
+
+    def amended(self) -> List[Cell]:
+        """Every amended cell: those of each task the crisp learner runs
+        on."""
+        return [cell for task in self.tasks()
+                for cell in self.amended_cells(task)]
+
     def w1_cells(self, w1: float) -> List[Cell]:
         """Cells of the weight sweep at ``w1``."""
         return [Cell(self.preset.w1_task, OperatorVariant.NOMINAL, seed, _weights(w1))
@@ -167,7 +185,8 @@ class Plan:
         return groups
 
     def stage_one(self) -> List[RunSpec]:
-        """Learning and fixed-role runs (independent of each other)."""
+        """Learning and fixed-role runs (independent of each other), the
+        amended learner's included."""
         specs = []
         for algorithm, cells in self.claim5_groups():
             for cell in cells:
@@ -175,6 +194,8 @@ class Plan:
                 specs += [self.fixed(cell, role) for role in FIXED_ROLES]
         for w1 in self.preset.w1_values:
             specs += [self.learn(cell) for cell in self.w1_cells(w1)]
+        # Compared with the literal cells' fixed-role runs above.
+        specs += [self.learn(cell) for cell in self.amended()]
         return specs
 
     def traced(self) -> List[Cell]:
@@ -193,10 +214,13 @@ class Plan:
                 for cell in self.cells(task, algorithm)]
 
     def stage_two(self) -> List[Tuple[RunSpec, RunSpec]]:
-        """(frozen evaluation, the learning run whose Q-table it uses)."""
-        return [(self.frozen(cell, algorithm), self.learn(cell, algorithm))
-                for algorithm, cells in self.claim5_groups()
-                for cell in cells]
+        """(frozen evaluation, the learning run whose Q-table it uses),
+        the amended learner's included."""
+        pairs = [(self.frozen(cell, algorithm), self.learn(cell, algorithm))
+                 for algorithm, cells in self.claim5_groups()
+                 for cell in cells]
+        return pairs + [(self.frozen(cell), self.learn(cell))
+                        for cell in self.amended()]
 
 
 class Study:

@@ -253,7 +253,8 @@ def claims_markdown(rows: Sequence[ClaimRow], preset: Preset,
                     command: str) -> str:
     """The claims table, its verdict rules and how it was made."""
     table = markdown_table([
-        {"claim": f"{r.claim} ({r.figure})", "task": r.task,
+        {"claim": f"{r.claim} ({r.figure})" if r.figure else str(r.claim),
+         "task": r.task,
          "allocator": r.algorithm, "runs": r.n, "paper": r.statement,
          "measured (mean [95 % CI])": r.measured, "verdict": r.verdict}
         for r in rows])

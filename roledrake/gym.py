@@ -16,11 +16,13 @@ period (``learning.period``, 10 ms) at a time:
   (m/s^2, >= 0), then the current alpha_1 in [0.1, 1];
 * reward: the paper's per-period reward, minus the increase of the
   running cost (OES) over the step;
-* ``terminated`` at the target (or when the loop stops on a fault, with
+* ``terminated`` at the target (settled there, or ``task.max_dwell``
+  after arriving; or when the loop stops on a fault, with
   ``info["status"]`` saying why), ``truncated`` at ``task.time_limit``;
-* ``info``: ``status``, ``oes`` (the running cost), and the episode's THF
-  and TJerk so far under their names in episodes.csv, ``thf_N_s`` (N s)
-  and ``tjerk_m_s2`` (m/s^2).
+* ``info``: ``status``, ``oes`` (the running cost), and the episode's
+  figures so far under their names in episodes.csv: ``thf_N_s`` (N s),
+  ``tjerk_m_s2`` (m/s^2), ``overshoot_m`` (m) and ``time_outside_s``
+  (s).
 
 ``reset(seed=s)`` reproduces exactly; without a seed the next episode of
 the current seed follows. ``reset`` reuses the built diagram. Under
@@ -161,9 +163,10 @@ class RoleAllocationEnv(gymnasium.Env):
         terminated = ended and not truncated
         totals = dict(zip(TOTAL_NAMES, self._totals.Eval(
             self._metrics_context)))
-        info = {"status": status, "oes": cost,
-                column("thf_integral"): float(totals["thf_integral"]),
-                column("tjerk_integral"): float(totals["tjerk_integral"])}
+        info = {"status": status, "oes": cost, **{
+            column(name): float(totals[name]) for name in (
+                "thf_integral", "tjerk_integral", "overshoot",
+                "time_outside")}}
         if status not in (None, STATUS_REACHED, STATUS_TIME_LIMIT):
             info["fault"] = status
         return self._observation(), reward, terminated, truncated, info

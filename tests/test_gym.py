@@ -43,6 +43,8 @@ def test_a_fixed_role_through_the_env_scores_as_the_runner(space, action):
     assert -sum(rewards) == pytest.approx(expected.oes, rel=1e-9)
     # info names THF and TJerk as episodes.csv does, the integrals.
     assert info["thf_N_s"] == pytest.approx(expected.thf_integral, rel=1e-9)
+    assert info["overshoot_m"] == expected.overshoot
+    assert info["time_outside_s"] == expected.time_outside
     assert info["tjerk_m_s2"] == pytest.approx(expected.tjerk_integral,
                                                rel=1e-9)
     assert len(rewards) == round(1.0 / 0.01)   # one step per period

@@ -68,7 +68,13 @@ class AllocatorParts:
 
 @dataclasses.dataclass
 class CooperationDiagram:
-    """The built diagram and handles to its parts."""
+    """The built diagram and handles to its parts.
+
+    ``diagram`` exports the output ports ``alpha`` (alpha_1), ``f_h``
+    (the operator's force, N), ``panel_state`` ([p (m), v (m/s)] of the
+    panel point) and ``totals`` (:class:`CooperationMetrics`), so that a
+    user's diagram can nest it (``builder.AddSystem(system.diagram)``)
+    and read them."""
 
     diagram: Diagram
     scenario: Scenario
@@ -396,6 +402,13 @@ def make_diagram(scenario: Scenario, meshcat: Optional[Meshcat] = None,
     if meshcat is not None:
         visualizer = add_visualization(builder, scenario, station, geometry,
                                        meshcat, f_h, alpha)
+    # Named outputs, for a user's diagram that nests this one: alpha_1
+    # (1), the operator's force f_h (n, N), [p, v] of the panel point
+    # (2n; m, m/s) and the metrics' totals (CooperationMetrics).
+    for name, port in {"alpha": alpha, "f_h": f_h,
+                       "panel_state": station.panel_state_output,
+                       "totals": metrics.GetOutputPort("totals")}.items():
+        builder.ExportOutput(port, name)
     diagram = builder.Build()
     diagram.set_name("roledrake")
     return CooperationDiagram(

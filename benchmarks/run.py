@@ -1,7 +1,7 @@
 """Where a roledrake run spends its time, on this machine.
 
-``python benchmarks/run.py`` prints, as markdown (``docs/performance.md``
-is this output):
+``python benchmarks/run.py`` prints, as markdown (section 3 of
+``docs/report.md`` is this output):
 
 * microseconds per 1 kHz tick of (a) the bare station: the plant and its
   arm controller (diff IK -> interpolator -> inverse dynamics), no
@@ -66,7 +66,6 @@ from pydrake.systems.primitives import (ConstantVectorSource,
                                         RandomSource)
 from pydrake.trajectories import PiecewisePolynomial
 
-import roledrake
 from roledrake.config import Scenario, dump_scenario, load_scenario
 from roledrake.diagram import LOG_PERIOD
 from roledrake.io import atomic_write_text, write_csv
@@ -84,7 +83,7 @@ from replay import (record_desired_motion,  # noqa: E402
                     replay_duration, scenario_for)
 from station import time_station  # noqa: E402
 
-# The benchmark's part of docs/performance.md lies between these lines.
+# The benchmark's part of docs/report.md lies between these lines.
 BEGIN = "<!-- benchmark output begins -->"
 END = "<!-- benchmark output ends -->"
 DRAKE_CPP = "Drake C++ (plant, diff IK, primitives, framework)"
@@ -531,7 +530,7 @@ def machine() -> List[str]:
             f"{load[2]:.2f})",
             f"- Python {platform.python_version()}, drake "
             f"{version('drake')}, numpy {np.__version__}, roledrake "
-            f"{version('roledrake')} from {Path(roledrake.__file__).parent}"]
+            f"{version('roledrake')}"]
 
 
 def _cell(value: Optional[float]) -> str:

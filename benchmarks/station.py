@@ -2,7 +2,7 @@
 
 ``python benchmarks/station.py`` prints microseconds per tick of the arm
 with ``ik="differential"``, with ``ik="analytic"`` and of the 1-DOF
-station, each driven by a minimum-jerk motion (see ``docs/arm.md``).
+station, each driven by a minimum-jerk motion (see ``docs/reference/arm.md``).
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Is the bench valid? Time-step invariance, noise share and visitation.
 
-The figures of ``scripts/bench_validity.py`` (``docs/bench_validity.md``):
+The figures of ``scripts/bench_validity.py`` (``docs/report.md``):
 
 * :func:`time_step_table`: integral THF (N s) and TJerk (m/s^2) at several
   control periods h, for fixed roles and a learning run;

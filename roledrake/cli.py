@@ -168,7 +168,7 @@ def build_parser() -> argparse.ArgumentParser:
         "reproduce", help="rerun the paper's six claims (Figs. 8-13)",
         description="Runs a preset of seeds x operator variants and writes "
                     "the figures, their CSVs and the claims table "
-                    "(docs/reproduction.md, \"Time\": the measured "
+                    "(docs/report.md, \"Time\": the measured "
                     "times). default: its oracles' searches are kept and "
                     "read back by the next run; sensitivity: longer; "
                     "full: hours; tiny: under a minute, for tests. "
@@ -187,7 +187,7 @@ def build_parser() -> argparse.ArgumentParser:
                     "one alpha_1 per task phase on training seeds, scores "
                     "both on held-out seeds, prints the table, the "
                     "search's cost per schedule and the wall time, and "
-                    "writes oracle.json and oracle.md (docs/bench.md). "
+                    "writes oracle.json and oracle.md (docs/guide/bench.md). "
                     "one_dof: exhaustive over 216 schedules, about 20 min "
                     "on 2 cores the first time; a rerun reads the search "
                     "back from its result file (in $ROLEDRAKE_CACHE, "
@@ -203,7 +203,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Starts Meshcat on localhost and prints its URL; keys "
                     "(or a gamepad) set the operator hand's desired speed "
                     "along the task path, and the operator's arm turns it "
-                    "into the force on the panel (docs/live.md). The "
+                    "into the force on the panel (docs/guide/live.md). The "
                     "allocator learns across trials. Enter starts a "
                     "trial, R resets it, Q quits; after each trial the "
                     "session is written to --out as roledrake run writes "
@@ -241,8 +241,8 @@ def build_parser() -> argparse.ArgumentParser:
                     "every allocator frozen on held-out operators and "
                     "seeds, prints the leaderboard and its headline, and "
                     "writes runs.csv, leaderboard.csv, times.csv, "
-                    "leaderboard.md and bench_*.png (docs/bench.md). "
-                    "tiny: seconds, for tests; default: see docs/bench.md "
+                    "leaderboard.md and bench_*.png (docs/guide/bench.md). "
+                    "tiny: seconds, for tests; default: see docs/guide/bench.md "
                     "for its measured time, with the oracle's search and "
                     "with its result file read back; --full: for a Dask "
                     "cluster (--scheduler), see its cost with --full "
@@ -274,7 +274,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--resume", action="store_true", help=RESUME)
     bench.add_argument("--docs", type=_path, metavar="DIR",
                        help="also write DIR/leaderboard.md and the "
-                            "figures to DIR/images (docs/bench.md)")
+                            "figures to DIR/images (docs/guide/bench.md)")
     return parser
 
 

@@ -9,7 +9,7 @@ period (``learning.period``, 10 ms) at a time:
 
 * action: alpha_1, a ``Box([0.1], [1])`` (``action_space="continuous"``)
   or an index into ``learning.actions`` (``"discrete"``); ``step`` refuses
-  with a ValueError any action its space does not contain (docs/rl.md);
+  with a ValueError any action its space does not contain (docs/guide/rl.md);
 * observation (float32): the features |f_h| (N, >= 0), d|f_h|/dt (N/s),
   the position feature (m, >= 0: the path left to the target, or the
   distance from the start, as ``fuzzy.position_feature`` says), |xdd_d|
@@ -25,7 +25,7 @@ period (``learning.period``, 10 ms) at a time:
 ``reset(seed=s)`` reproduces exactly; without a seed the next episode of
 the current seed follows. ``reset`` reuses the built diagram. Under
 ``gymnasium.vector.AsyncVectorEnv`` use ``context="spawn"`` (each worker
-imports pydrake afresh; tested). docs/rl.md has a training example.
+imports pydrake afresh; tested). docs/guide/rl.md has a training example.
 """
 
 from __future__ import annotations

@@ -6,7 +6,7 @@ the one ``roledrake run`` simulates, on one diagram, at real time. The
 chosen allocator learns across the trials; after each trial the session's
 trials are written as the run folder ``roledrake run`` writes
 (:func:`roledrake.results.write_run_set`), with the live operator named in
-the provenance. ``docs/live.md`` describes the mapping and the keys.
+the provenance. ``docs/guide/live.md`` describes the mapping and the keys.
 """
 
 from __future__ import annotations

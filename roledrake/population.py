@@ -1,5 +1,5 @@
 """A population of simulated operators, drawn by seed from the literature
-ranges of docs/operator.md ("A sampled population").
+ranges of docs/reference/operator.md ("A sampled population").
 
 An operator of the population is a ``(stratum, draw)`` pair: the draw
 seeds one value per sampled parameter (:data:`PARAMETERS`), and the
@@ -29,7 +29,7 @@ class SampledParameter:
         lows, highs: the range of each field, in its unit.
         log: draw uniformly in log space (a range spanning a decade or
             more, where the typical value is near the low end).
-        source: where the range comes from (docs/operator.md).
+        source: where the range comes from (docs/reference/operator.md).
     """
 
     fields: Tuple[str, ...]

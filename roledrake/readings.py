@@ -7,9 +7,9 @@ each entry as a ``--set``, regenerates the results of the earlier bench
 * :data:`PREVIOUS_SIGNAL_PATH`: the controller reads the true force
   unfiltered, OES and the reward use the per-tick sums, the position
   feature is the distance from the start, and the features' ranges are the
-  old ones (``docs/readings.md``, decisions 3, 5 and 9);
+  old ones (``docs/reference/readings.md``, decisions 3, 5 and 9);
 * :data:`PREVIOUS_OPERATOR`: white force noise per tick, no impedance
-  adaptation, a fixed pace (``docs/operator.md``);
+  adaptation, a fixed pace (``docs/reference/operator.md``);
 * :data:`PREVIOUS_END`: the episode ends on the panel's arrival at the
   target, not once it has settled there.
 """

@@ -9,7 +9,7 @@ and the allocator's learned state (the Q-table of the tabular allocators;
 in drake 1.51 and cost time).
 
 An episode also ends early, with a ``status`` that says why, when a signal
-stops being finite or the admittance loop diverges (``docs/reliability.md``):
+stops being finite or the admittance loop diverges (``docs/guide/reliability.md``):
 the runner checks the diagram's discrete state once per learning period
 (every signal of the loop is state or computed from it within the tick, so
 a bad value is found within one period), the admittance and the allocator

@@ -1,4 +1,4 @@
-"""The bench against published human-subject findings (docs/validation.md).
+"""The bench against published human-subject findings (docs/reference/validation.md).
 
 Each ``row_*`` function runs the 1-DOF task (row (iv): the operator's arm
 alone, isometric) under the protocol of one published finding and returns
@@ -33,7 +33,7 @@ SEED = 0
 FIXED_ROLES = (0.2, 0.4, 0.6, 1.0)
 VARIABLE_DAMPING_GAINS = (0.01, 0.03, 0.1)
 # Row (ii): the roles swept and the stiff operator (the top of the
-# stiffness range of docs/operator.md, Selen et al. 2009, in both phases).
+# stiffness range of docs/reference/operator.md, Selen et al. 2009, in both phases).
 OSCILLATION_ROLES = (1.0, 0.6, 0.4, 0.2, 0.1)
 STIFF_OPERATOR = ("operator.stiffness_transport=1600",
                   "operator.stiffness_precision=1600")

@@ -1,5 +1,5 @@
 """The runner's non-finite watch: whether a NaN or an infinite value has
-reached a roledrake system, and which (``docs/reliability.md``, section 2).
+reached a roledrake system, and which (``docs/guide/reliability.md``, "Non-finite signals").
 """
 
 from __future__ import annotations

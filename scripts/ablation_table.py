@@ -1,8 +1,8 @@
-"""Writes the table "The paper's method, ablated" of docs/allocators.md
+"""Writes the table "The paper's method, ablated" of docs/guide/allocators.md
 from a default bench's output (``roledrake bench --out DIR``: its
 runs.csv and leaderboard.csv; see roledrake/experiments/ablation.py).
 
-Run: python scripts/ablation_table.py BENCH_OUT_DIR [--docs docs/allocators.md]
+Run: python scripts/ablation_table.py BENCH_OUT_DIR [--docs docs/guide/allocators.md]
      (--print: print the table instead of rewriting the section)
 """
 
@@ -18,7 +18,7 @@ def main(argv=None) -> int:
     parser.add_argument("bench", type=Path, help="a bench's --out folder")
     parser.add_argument("--docs", type=Path,
                         default=Path(__file__).resolve().parent.parent
-                        / "docs" / "allocators.md")
+                        / "docs" / "guide" / "allocators.md")
     parser.add_argument("--print", dest="only_print", action="store_true")
     args = parser.parse_args(argv)
     try:

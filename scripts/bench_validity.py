@@ -1,4 +1,4 @@
-"""Prints the bench-validity figures of docs/bench_validity.md, before (the readings
+"""Prints the bench-validity figures of docs/report.md, before (the readings
 of PREVIOUS_READINGS) and after (the defaults): integral THF and TJerk at
 h = 0.5, 1 and 2 ms; TJerk with all force noise on and off; the visitation
 report of a learning run; and, for the defaults, the ticks from a step of

@@ -1,4 +1,4 @@
-"""Prints every figure in docs/results.md, from scratch.
+"""Prints every figure in docs/guide/usage.md, from scratch.
 
 Runs the default 30-installation learning run on the arm and on the 1-DOF
 model, five installations with the role fixed at 0.4 on each, and the

@@ -1,6 +1,6 @@
 """Why is the arm's TJerk noise ratio (all noise on / off) higher than the
 1-DOF model's? Decomposes the commanded jerk of fixed-role installations
-by direction and sweeps the suspects (docs/bench_validity.md, issue 10).
+by direction and sweeps the suspects (docs/report.md, issue 10).
 
 For each task, role and setting it runs installations with every force
 noise on and off (``roledrake.bench.NOISE_OFF``) and prints:

@@ -1,5 +1,5 @@
 """Issue 10's noise-share line over many installations
-(docs/bench_validity.md): integral TJerk of a fixed role with every force
+(docs/report.md): integral TJerk of a fixed role with every force
 noise on over TJerk with it off, the ratio of the means over the same
 installations with its 95 % bootstrap interval, with the default filter
 and with it off, and where the interval lies against the 3x line.

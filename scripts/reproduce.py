@@ -1,9 +1,9 @@
 """Reruns the paper's six claims (Figs. 8-13): a thin wrapper over
-``roledrake reproduce`` (see its --help and docs/reproduction.md).
+``roledrake reproduce`` (see its --help and docs/report.md).
 
 Run: python scripts/reproduce.py [--full | --sensitivity | --tiny]
                                  [--workers 2] [--out reproduction]
-                                 [--update docs/reproduction.md]
+                                 [--update docs/report.md]
 
 ``--update`` replaces the block between the claims-table markers of that
 page with the ``claims.md`` just written, the commit and the wall time,
@@ -50,7 +50,7 @@ def main() -> int:
     parser.add_argument("--out", default="reproduction")
     parser.add_argument("--update", type=Path, metavar="PAGE",
                         help="write the claims table into PAGE's marked "
-                             "block (docs/reproduction.md)")
+                             "block (docs/report.md)")
     args = parser.parse_args()
     preset = next((name for name in ("full", "tiny", "sensitivity")
                    if getattr(args, name)), "default")

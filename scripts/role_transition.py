@@ -1,5 +1,5 @@
 """What ``admittance.role_transition`` does to the paper's learner on the
-1-DOF model (docs/allocators.md, "Role transitions").
+1-DOF model (docs/guide/allocators.md, "Role transitions").
 
 For each transition setting and seed: the paper's crisp Q-learner
 (``q_learning``, nominal operator) learns for ``--train`` installations

@@ -4,7 +4,7 @@ model at the nominal operator and with one operator parameter changed.
 The precision-phase arm stiffness (``operator.stiffness_precision``, 800
 N/m) is what makes the phases differ; it is run at 0.5x and 2x. The
 insertion speed (``operator.insertion_speed``, 0.1 m/s, a modelling
-choice without a measured source: docs/operator.md) is run at 0.5x and 2x
+choice without a measured source: docs/reference/operator.md) is run at 0.5x and 2x
 as the unsourced parameter. Each oracle is the default one (training
 seeds 0-2 x 2 installations, held-out seeds 100-107 x 2, nominal
 operator otherwise) searched by coordinate descent from the best fixed

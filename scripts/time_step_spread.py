@@ -1,4 +1,4 @@
-"""Time-step invariance over many episodes (docs/bench_validity.md):
+"""Time-step invariance over many episodes (docs/report.md):
 integral THF and TJerk of one fixed role at h = 0.5, 1 and 2 ms, paired by
 episode seed, with 95 % intervals; the same for learning runs, paired by
 run seed; and the growth rate of the operator-admittance loop in a linear

@@ -1,10 +1,10 @@
 """Trains a Stable-Baselines3 PPO agent on ``roledrake/RoleAllocation-v0``
-and scores the frozen policy with the bench's metrics (docs/rl.md).
+and scores the frozen policy with the bench's metrics (docs/guide/rl.md).
 
 Needs the ``rl`` extra (``pip install torch==2.13.0`` first, then
 ``pip install -e ".[rl]"``). Training: one environment per training
 operator of the bench's preset (its training population: every stratum,
-the training draws; docs/bench.md), discrete actions
+the training draws; docs/guide/bench.md), discrete actions
 (``learning.actions``). Scoring: the frozen, deterministic policy on every
 held-out operator and seed of that preset (1 installation each), beside
 the preset's fixed roles and oracle on the same units, through
@@ -37,7 +37,7 @@ from roledrake.io import atomic_write_text
 from roledrake.plots import plt
 
 # The bench presets' operators and held-out seeds, one installation per
-# unit (the machine is shared; docs/rl.md); "tiny" is a smoke run.
+# unit (the machine is shared; docs/guide/rl.md); "tiny" is a smoke run.
 PRESETS = {name: dataclasses.replace(BENCH_PRESETS[name], eval_episodes=1)
            for name in ("default", "tiny")}
 ENTRY = "PPO (SB3)"

@@ -1,4 +1,4 @@
-"""Prints the validation table of docs/validation.md (1-DOF task, seed 0).
+"""Prints the validation table of docs/reference/validation.md (1-DOF task, seed 0).
 
     python scripts/validation.py            # every row (about 10 min)
     python scripts/validation.py --row ii   # one row

@@ -1,7 +1,7 @@
 """The reproduction's "Why" tables for one operator and seed per task,
 without the rest of the study: its learning run (30 installations), the
 learning trace, the greedy evaluation, the six fixed roles and the switch
-replays (roledrake.experiments.why; docs/reproduction.md, "Why").
+replays (roledrake.experiments.why; docs/report.md, "Why").
 
 Run: python scripts/why_cell.py [--tasks one_dof arm] [--seed 0]
                                 [--variant nominal] [--workers 2]

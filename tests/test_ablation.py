@@ -1,4 +1,4 @@
-"""The paper's method, ablated (docs/allocators.md): the bench's rows
+"""The paper's method, ablated (docs/guide/allocators.md): the bench's rows
 and the table built from a hand-made bench output."""
 
 import pytest

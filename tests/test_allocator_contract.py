@@ -21,7 +21,7 @@ from roledrake.runner import EpisodeRunner
 from roledrake.sweep import run_sweep
 from roledrake.systems.contract import LOOP_SIGNALS, LearningAllocator
 
-README = Path(__file__).parents[1] / "README.md"
+GUIDE = Path(__file__).parents[1] / "docs" / "guide" / "allocators.md"
 SHORT = ["task.time_limit=1.0", "visualization.record=false"]
 THRESHOLD = ["allocator.kind=threshold_allocator:make",
              "allocator.params.limit=15", "allocator.params.low=0.4",
@@ -31,13 +31,13 @@ BROKEN = Path(__file__).parent / "data" / "allocators"
 
 
 def _readme_allocator() -> str:
-    section = README.read_text().split("## Bring your own allocator")[1]
+    section = GUIDE.read_text().split("## Bring your own allocator")[1]
     return re.search(r"```python\n(.*?)```", section, re.S).group(1)
 
 
 @pytest.fixture
 def user_path(tmp_path, monkeypatch):
-    """A folder outside the package holding the README's allocator, and
+    """A folder outside the package holding the guide's allocator, and
     the broken ones' folder, on sys.path (for forked workers) and
     PYTHONPATH."""
     folder = tmp_path / "user"

@@ -1,4 +1,4 @@
-"""Acceptance figures of issue 10 on the 1-DOF model (docs/bench_validity.md):
+"""Acceptance figures of issue 10 on the 1-DOF model (docs/report.md):
 integral THF and TJerk agree within 10 % at h = 0.5, 1 and 2 ms, and with
 the default sensing chain TJerk with all force noise on is at most 3x
 TJerk with it off."""
@@ -9,10 +9,10 @@ from roledrake import bench
 
 POLICIES = ["fixed 0.2", "fixed 0.4", "fixed 1.0", "learning (5 ep.)"]
 # At alpha_1 0.2 the loop of the precision phase is unstable (stiff arm,
-# light admittance: docs/bench_validity.md): its totals are those of a
+# light admittance: docs/report.md): its totals are those of a
 # growing oscillation seeded by the noise, so they agree across time steps
 # only because every h draws the same noise path (the 1 ms noise grid).
-# The learning run is docs/bench_validity.md's, 5 installations, as the
+# The learning run is docs/report.md's, 5 installations, as the
 # mean over seeds 0-2: a learner's choices are discontinuous in its
 # inputs, so one run at different h parts ways (seed 0 differs by 13.5 %
 # in TJerk at 2 ms, seed 1 by 11.1 % in THF; the means over seeds 0-3
@@ -38,7 +38,7 @@ def test_integral_metrics_do_not_depend_on_the_time_step(
 # 3.6-fold between installations (5.6-20 m/s^2 over 40), and seed 0's
 # first has the highest ratio of its first ten (3.47x; the others
 # 1.86-3.37x). Over 10 the ratio of the means is 2.62x [2.28, 3.03], over
-# 40 2.35x [2.14, 2.58] (scripts/noise_share.py, docs/bench_validity.md).
+# 40 2.35x [2.14, 2.58] (scripts/noise_share.py, docs/report.md).
 def test_force_noise_at_most_triples_tjerk_with_the_default_chain():
     share = bench.noise_share("one_dof", (), episodes=10)
     assert share.ratio.mean <= 3.0, share.ratio

@@ -1,6 +1,6 @@
 """The fixed role, force adaptation, the oscillation guard and roledrake's
 own learner, checked against numbers worked out by hand from their laws
-(docs/allocators.md)."""
+(docs/guide/allocators.md)."""
 
 import math
 

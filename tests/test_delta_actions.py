@@ -1,6 +1,6 @@
 """The paper's learner with Delta-alpha actions (``learning.action_form:
 delta``) and with the 1 s discount of its ablation, worked by hand
-(docs/allocators.md)."""
+(docs/guide/allocators.md)."""
 
 import pytest
 

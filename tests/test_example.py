@@ -1,4 +1,5 @@
-"""The README's composition example runs and produces sensible totals."""
+"""The guide's composition example (docs/guide/compose.md) runs and
+produces sensible totals."""
 
 import importlib.util
 from pathlib import Path
@@ -19,10 +20,10 @@ def test_compose_example_runs(capsys):
 
 
 def test_readme_composition_snippet_builds():
-    """The README's "Compose your own diagram" code builds as printed."""
-    readme = (Path(__file__).parents[1] / "README.md").read_text()
-    section = readme.split("## Compose your own diagram", 1)[1]
+    """The guide's "Compose your own diagram" code builds as printed."""
+    guide = (Path(__file__).parents[1] / "docs" / "guide" / "compose.md")
+    section = guide.read_text().split("## Compose your own diagram", 1)[1]
     code = section.split("```python\n", 1)[1].split("```", 1)[0]
     namespace = {}
-    exec(compile(code, "README.md", "exec"), namespace)
+    exec(compile(code, "compose.md", "exec"), namespace)
     assert namespace["diagram"].GetSystems()

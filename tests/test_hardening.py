@@ -5,7 +5,7 @@ made beforehand keep their bytes and still load).
 
 ``ISSUE_CASES`` are the cases the issue lists, ``OWN_CASES`` more of the
 same classes; the property tests feed generated text and overrides. Print
-the counts for ``docs/reliability.md`` with::
+the counts for ``docs/guide/reliability.md`` with::
 
     python -m pytest -s tests/test_hardening.py
 """
@@ -535,7 +535,7 @@ def _check_signal(code, err, word, d):
 
 
 def test_zz_print_the_counts():
-    """Runs last (file order): the figures of docs/reliability.md."""
+    """Runs last (file order): the figures of docs/guide/reliability.md."""
     print(f"\nhardening battery: {len(CASES)} table cases "
           f"({len(ISSUE_CASES) // 2} from the issue, {len(OWN_CASES) // 2} "
           f"more) + generated ones; tried {TALLY['tried']}, refused with "

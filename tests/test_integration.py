@@ -75,7 +75,7 @@ def test_arm_learning_run_tracks_the_admittance_command(operator, tolerance):
                                axis=1)
         assert result.max_tracking_error == error.max()
         # Up to the arrival: at the target a learner's alpha_1 can make
-        # the loop oscillate, faster than the arm follows (docs/arm.md).
+        # the loop oscillate, faster than the arm follows (docs/reference/arm.md).
         moving = series["time"] <= result.completion_time
         assert error[moving].max() < tolerance, error[moving].max()
         start = np.array(runner.scenario.task.start)

@@ -233,7 +233,7 @@ def test_ctrl_c_in_an_allocator_factory_stops_the_command(tmp_path,
     assert "interrupted (Ctrl-C)" in _one_line(capsys)
 
 
-# Empty configs are refused (docs/reliability.md, section 1).
+# Empty configs are refused (docs/guide/reliability.md, "Bad configuration").
 
 @pytest.mark.parametrize("text", ["", "# only a comment\n", "\n\n"])
 def test_an_empty_config_is_refused_in_one_line(tmp_path, capsys, text):

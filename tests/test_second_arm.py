@@ -1,4 +1,4 @@
-"""The second-arm route of docs/arm.md ("Another arm"): a user's URDF with
+"""The second-arm route of docs/reference/arm.md ("Another arm"): a user's URDF with
 its own package.xml (its mesh is a package:// URL), its frames and base
 pose given in the config, differential IK, run from the command line; and
 the variants a user meets (paths and URLs, ROS_PACKAGE_PATH, an x-out

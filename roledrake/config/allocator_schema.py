@@ -1,6 +1,6 @@
 """The role allocator's sections of a scenario: ``learning``,
 ``allocator`` and the parameters of the built-in allocators
-(docs/allocators.md)."""
+(docs/guide/allocators.md)."""
 
 import dataclasses
 import re
@@ -89,7 +89,7 @@ class LearningConfig:
 
 
 class AllocatorKind(Choice):
-    """``allocator.kind``: the built-in role allocators (docs/allocators.md);
+    """``allocator.kind``: the built-in role allocators (docs/guide/allocators.md);
     any other allocator is named ``"package.module:factory"``."""
 
     # Tabular Q-learning or SARSA on the crisp fuzzy state (the paper's).
@@ -142,7 +142,7 @@ class OscillationGuardConfig:
 
 @dataclasses.dataclass
 class AllocatorConfig:
-    """The role allocator of the loop (docs/allocators.md).
+    """The role allocator of the loop (docs/guide/allocators.md).
 
     ``kind`` is a built-in name (:class:`AllocatorKind`) or
     ``"package.module:factory"``; empty takes it from ``learning.mode`` and
@@ -156,7 +156,7 @@ class AllocatorConfig:
     params: Dict[str, float] = dataclasses.field(default_factory=dict)
     # One alpha_1 per task axis (on the arm: insertion along x, transport
     # along y, z) for the built-ins in PER_AXIS_KINDS; a user factory may
-    # read it too (docs/allocators.md, "Per-axis roles").
+    # read it too (docs/guide/allocators.md, "Per-axis roles").
     per_axis: bool = False
     # The roles per axis of ``fixed`` with ``per_axis`` (one per axis);
     # empty: learning.fixed_role on every axis.
@@ -208,7 +208,7 @@ class ForceAdaptationConfig:
 
 @dataclasses.dataclass
 class RoleLearnerConfig:
-    """roledrake's own learner (docs/allocators.md), against the measured
+    """roledrake's own learner (docs/guide/allocators.md), against the measured
     causes of the paper learner's chattering.
 
     Its state is the crisp fuzzy state of the features filtered with
@@ -234,7 +234,7 @@ class RoleLearnerConfig:
 
 @dataclasses.dataclass
 class ZoneBanditConfig:
-    """roledrake's zone bandit (docs/allocators.md): one role per zone of
+    """roledrake's zone bandit (docs/guide/allocators.md): one role per zone of
     the position feature (its ``fuzzy.sets_per_signal`` sets), chosen by
     the mean cost (OES) the role accrued in that zone in earlier
     installations. While learning, every role is first tried ``tries``

@@ -1,5 +1,5 @@
 """The ``operator`` section of a scenario: the simulated operator and its
-variants (sources in docs/operator.md)."""
+variants (sources in docs/reference/operator.md)."""
 
 import dataclasses
 from typing import Dict
@@ -36,7 +36,7 @@ class NoiseModel(Choice):
 
     # The command and its signal-dependent noise pass a second-order muscle
     # filter, plus 8-12 Hz tremor, each noise defined by its power spectral
-    # density (docs/operator.md).
+    # density (docs/reference/operator.md).
     PHYSIOLOGICAL = "physiological"
     # The previous reading: white noise per tick through a first-order lag.
     WHITE_PER_TICK = "white_per_tick"
@@ -44,7 +44,7 @@ class NoiseModel(Choice):
 
 @dataclasses.dataclass
 class OperatorConfig:
-    """The simulated operator (see ``docs/operator.md`` for the sources).
+    """The simulated operator (see ``docs/reference/operator.md`` for the sources).
 
     ``variant`` scales the values below: ``nominal`` leaves them as given;
     ``hesitant``, ``aggressive`` and ``noisy`` apply the factors listed in

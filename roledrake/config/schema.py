@@ -3,7 +3,7 @@
 A :class:`Scenario` nests one dataclass per part of the system; its fields
 are the keys of a scenario file (``roledrake config`` prints them all). Every
 default is the paper's value where the paper gives one (Liu et al. 2023,
-Sec. 4.2) and a documented choice otherwise (see ``docs/readings.md``).
+Sec. 4.2) and a documented choice otherwise (see ``docs/reference/readings.md``).
 The task, operator and allocator sections are in
 :mod:`~roledrake.config.task_schema`, :mod:`~roledrake.config.operator_schema`
 and :mod:`~roledrake.config.allocator_schema` (re-exported here).
@@ -49,7 +49,7 @@ class LiteralRobotForce(Choice):
 
 class RoleTransition(Choice):
     """``admittance.role_transition``: how the admittance law moves from
-    one alpha_1 to the next (``docs/allocators.md``, "Role transitions")."""
+    one alpha_1 to the next (``docs/guide/allocators.md``, "Role transitions")."""
 
     # alpha_1 as the allocator gives it (the paper's literal reading).
     STEP = "step"
@@ -62,7 +62,7 @@ class RoleTransition(Choice):
 
 @dataclasses.dataclass
 class AdmittanceConfig:
-    """Admittance law of Eq. 7 (see ``docs/readings.md``, decision 1)."""
+    """Admittance law of Eq. 7 (see ``docs/reference/readings.md``, decision 1)."""
 
     # Desired mass (kg), damping (N s/m) and stiffness (N/m) per axis.
     mass: float = 20.0
@@ -70,7 +70,7 @@ class AdmittanceConfig:
     stiffness: float = 0.0
     role_law: str = RoleLaw.FORCE_SCALING.value
     literal_robot_force: str = LiteralRobotForce.MEASURED_HUMAN_FORCE.value
-    # Safety limits of the commanded motion (see docs/reliability.md): the
+    # Safety limits of the commanded motion (see docs/guide/reliability.md): the
     # driving force (N), acceleration (m/s^2) and speed (m/s) are clipped to
     # these; the defaults sit above what the nominal operator can produce
     # (150 N / alpha_1 0.1 = 1500 N), so they bind only on a fault.
@@ -117,7 +117,7 @@ MAX_FILTER_ORDER = 8
 
 @dataclasses.dataclass
 class SensingConfig:
-    """What the controller reads of the hand-panel force (``docs/readings.md``,
+    """What the controller reads of the hand-panel force (``docs/reference/readings.md``,
     decision 9; ``roledrake.systems.sensing``).
 
     The true force passes a 6-axis F/T sensor (``sensor: ft_sensor``: white
@@ -130,7 +130,7 @@ class SensingConfig:
     Defaults: an ATI Gamma SI-130-10 class sensor (Fx, Fy range 130 N,
     resolution 1/40 N; its noise taken as one resolution step RMS at the
     7 kHz output rate of ATI's Net F/T) and a 2nd-order Butterworth at
-    20 Hz; sources in ``docs/readings.md``.
+    20 Hz; sources in ``docs/reference/readings.md``.
     """
 
     sensor: str = SensorModel.FT_SENSOR.value
@@ -175,7 +175,7 @@ class FuzzyConfig:
 
     Each signal is covered by ``sets_per_signal`` evenly spaced triangular
     membership functions over its [low, high] range. Range sources:
-    ``docs/readings.md``, decision 5.
+    ``docs/reference/readings.md``, decision 5.
     """
 
     sets_per_signal: int = 5

@@ -5,7 +5,7 @@ schedule beside the best fixed role (room to win), ``plan`` turns a preset
 into runs and runs them, ``analysis`` reads figures off the runs,
 ``claims`` decides each claim and ``report`` writes the figures, CSVs and
 tables (it imports matplotlib, so it is not imported here); ``bench`` puts
-role allocators on one bench (``roledrake bench``, docs/bench.md).
+role allocators on one bench (``roledrake bench``, docs/guide/bench.md).
 The names below are the ones ``roledrake.experiments`` had as a single
 module.
 """

@@ -1,4 +1,4 @@
-"""The paper's method, ablated: the table of docs/allocators.md from a
+"""The paper's method, ablated: the table of docs/guide/allocators.md from a
 bench's output (``scripts/ablation_table.py``).
 
 Each variant of :data:`~roledrake.experiments.bench.PAPER_ABLATION` adds

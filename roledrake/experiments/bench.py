@@ -1,4 +1,4 @@
-"""`roledrake bench`: role allocators on one bench (docs/bench.md).
+"""`roledrake bench`: role allocators on one bench (docs/guide/bench.md).
 
 Every allocator meets a population of simulated operators
 (:mod:`roledrake.population`): operators drawn by seed from the literature
@@ -67,7 +67,7 @@ class BenchPreset:
             the board, not by the oracle).
         time_limit: overrides task.time_limit (s) when set.
         per_axis: kinds of ``allocators`` that also run with one role
-            per task axis (``allocator.per_axis``; docs/allocators.md),
+            per task axis (``allocator.per_axis``; docs/guide/allocators.md),
             as the entry "<kind> per axis".
         guarded: kinds of ``allocators`` that also run inside the
             oscillation guard (``allocator.oscillation_guard``, after
@@ -100,7 +100,7 @@ class BenchPreset:
 
 
 _ROLES = (0.1, 0.2, 0.4, 0.6, 0.8, 1.0)
-# The paper's learner, ablated (docs/allocators.md, "The paper's method,
+# The paper's learner, ablated (docs/guide/allocators.md, "The paper's method,
 # ablated"): each row adds one change to the one before it.
 _SMOOTH = ("allocator.kind=q_learning",
            # Low-pass filtered alpha_1, tau = 0.5 s: the lowest greedy OES
@@ -124,7 +124,7 @@ BENCH_PRESETS = {
         oracle=OracleSize(OracleSearch.EXHAUSTIVE, (0,), (),
                           actions=(0.4, 0.8)),
         time_limit=1.0),
-    # 20 independent held-out operators; docs/bench.md has the measured
+    # 20 independent held-out operators; docs/guide/bench.md has the measured
     # time, with the oracle's search and with its result file reused.
     "default": BenchPreset(
         task="one_dof", allocators=BUILT_IN, fixed_roles=_ROLES,
@@ -133,7 +133,7 @@ BENCH_PRESETS = {
         eval_episodes=2,
         oracle=dataclasses.replace(ORACLE_SIZES["one_dof"], test_seeds=()),
         guarded=(AllocatorKind.Q_LEARNING.value,), variants=PAPER_ABLATION),
-    # For a Dask cluster (docs/bench.md: its estimated cost).
+    # For a Dask cluster (docs/guide/bench.md: its estimated cost).
     "full": BenchPreset(
         task="one_dof", allocators=BUILT_IN, fixed_roles=_ROLES,
         strata=STRATA, train_operators=5, eval_operators=25,

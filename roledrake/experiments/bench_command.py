@@ -1,6 +1,6 @@
 """``roledrake bench``: runs a bench preset, prints the leaderboard, the
 headline and the time, and writes the CSVs, the board and the figures
-(docs/bench.md); or, with ``estimate``, prints a preset's cost from run
+(docs/guide/bench.md); or, with ``estimate``, prints a preset's cost from run
 times measured now or read from an earlier bench's times.csv."""
 
 from __future__ import annotations
@@ -192,9 +192,9 @@ def _bench(preset: BenchPreset, overrides: Sequence[str], workers: int,
 
 
 def _page(table: str, timed: str, command: str) -> str:
-    """docs/leaderboard.md: written by the command, never by hand."""
+    """docs/bench_results/leaderboard.md: written by the command, never by hand."""
     return (f"# Leaderboard\n\nWritten by `{command}` "
-            f"(protocol and population: `docs/bench.md`); do not edit by "
+            f"(protocol and population: `docs/guide/bench.md`); do not edit by "
             f"hand.\n\n{timed}.\n\n{table}\nFigures per column: "
             f"`bench_<quantity>.png` in the command's figure folder "
             f"(`docs/images/` with `--docs docs`, else `--out`).\n")

@@ -1,5 +1,5 @@
 """What a bench costs, from measured run times (``roledrake bench
---estimate``; docs/bench.md).
+--estimate``; docs/guide/bench.md).
 
 A run's CPU time is modelled as ``build + per_installation[allocator] x
 installations``: one build time shared by every run (the diagram's

@@ -1,4 +1,4 @@
-"""One figure per leaderboard column (docs/bench.md): each allocator's
+"""One figure per leaderboard column (docs/guide/bench.md): each allocator's
 mean (geometric for the ratios, on a log axis; every other quantity on a
 linear one) with its 95 % CI, over its units' values coloured by stratum.
 A column whose every value is 0 (no boundary violation anywhere) gets no

@@ -1,4 +1,4 @@
-"""The leaderboard of a bench (docs/bench.md): per allocator, each
+"""The leaderboard of a bench (docs/guide/bench.md): per allocator, each
 quantity's mean with a 95 % bootstrap interval over (held-out operator,
 seed) units, and the paired OES ratios, on a log scale, to the best fixed
 role (chosen on training units), to the best fixed role in hindsight and

@@ -1,7 +1,7 @@
 """``roledrake oracle``: searches the oracle phase schedule and the best
 fixed role on a task's training units, scores both on its held-out units,
 prints the table, the search's cost per schedule and the wall time, and
-writes ``oracle.json`` and ``oracle.md`` (docs/bench.md, "References").
+writes ``oracle.json`` and ``oracle.md`` (docs/guide/bench.md, "References").
 The search is kept in its result file (:mod:`oracle_cache`), which
 ``roledrake bench`` and ``roledrake reproduce`` read back when their
 scenarios match."""

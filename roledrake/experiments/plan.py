@@ -147,7 +147,7 @@ class Plan:
 
     def refusal(self, setting: Tuple[str, int]) -> Optional[str]:
         """Why validation refuses a sensitivity setting (e.g. the coupled-
-        stability bound on the hand's mass, docs/reliability.md), or None
+        stability bound on the hand's mass, docs/guide/reliability.md), or None
         when it can run."""
         cell = self.sensitivity_cells(setting)[0]
         try:

@@ -13,7 +13,7 @@ FIXED_ROLES = tuple(PAPER_ACTIONS)
 PAPER_W1 = (0.0, 0.1, 0.2, 0.4, 0.5, 0.6, 0.8, 1.0)
 TASK_NAMES = {"arm": "arm", "one_dof": "1-DOF"}
 # One-at-a-time sensitivity settings: name -> (low, high) overrides, around
-# the defaults (docs/operator.md for the operator's, docs/readings.md for
+# the defaults (docs/reference/operator.md for the operator's, docs/reference/readings.md for
 # the controller's).
 SENSITIVITY: Dict[str, Tuple[Tuple[str, ...], Tuple[str, ...]]] = {
     "feedback_delay": (("operator.feedback_delay=0.1",),
@@ -112,7 +112,7 @@ class Preset:
         eval_episodes: installations per fixed-role and frozen run.
         seeds: seeds per task ("arm", "one_dof"); a task without seeds is
             not run.
-        variants: operator variants per task (docs/operator.md).
+        variants: operator variants per task (docs/reference/operator.md).
         fuzzy_seeds: seeds per task for the fuzzy allocator (same variants).
         w1_task, w1_values, w1_seeds: the weight sweep of claim 6
             (nominal operator).
@@ -170,7 +170,7 @@ PRESETS = {
                                       (100, 101), actions=(0.2, 0.4))}),
     # One installation per fixed-role and greedy run (claim 5 pairs them
     # with the learned policy's by operator, seed and installation); its
-    # measured time: docs/reproduction.md, "Time".
+    # measured time: docs/report.md, "Time".
     "default": Preset(
         name="default", episodes=30, eval_episodes=1,
         seeds={"arm": (0, 1), "one_dof": (0, 1)},

@@ -18,7 +18,7 @@ and velocity. Both tasks give the same :class:`Station` interface:
   in task coordinates, ``dim`` N: the plant's applied generalized force
   input, which spares the loop a per-tick Python packing of the force.
 
-Tasks (see ``docs/arm.md``):
+Tasks (see ``docs/reference/arm.md``):
 
 * ``one_dof`` (:func:`add_one_dof_station`): the paper's Eq. 1, a panel of
   mass ``task.panel_mass`` on a prismatic joint along world x, q = the

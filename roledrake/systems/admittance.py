@@ -7,12 +7,12 @@ f_r = f_h (1 - alpha_1) / alpha_1 and the desired motion obeys
     M_d xdd_d + D_d xd_d + K_d (x_d - x_anchor) = f_h / alpha_1.
 
 alpha_1 is one role for every axis, or one per axis (per-axis roles,
-docs/allocators.md): then axis i is driven by f_h[i] / alpha_1[i].
+docs/guide/allocators.md): then axis i is driven by f_h[i] / alpha_1[i].
 
 The "literal" reading is Eq. 7 as printed: the right-hand side is
 f_h + (1 - alpha_1) f_r with f_r from the ``f_r`` input port.
 
-Role transitions (``admittance.role_transition``, docs/allocators.md): the
+Role transitions (``admittance.role_transition``, docs/guide/allocators.md): the
 alpha_1 the law uses, and the safety check sees, is the allocator's as
 given (``step``, the paper's reading), or follows it at a limited rate
 (``rate_limit``) or through a first-order low-pass (``first_order``); both
@@ -24,7 +24,7 @@ NaN) as given, so the controller stops at that tick as under ``step``. The
 Each axis is integrated exactly for an input held over the tick (zero-order
 hold), so the step response matches the continuous closed form at the ticks.
 
-Safety (``docs/reliability.md``): the driving force, the acceleration and the
+Safety (``docs/guide/reliability.md``): the driving force, the acceleration and the
 speed of the commanded motion are clipped to the configured limits inside the
 tick (symbolic min/max); the controller stops (its state held, the reason in
 :meth:`AdmittanceController.stop_reason`, which the runner reads once per

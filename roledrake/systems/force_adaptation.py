@@ -7,7 +7,7 @@ interaction force grows, so that a human who pushes harder leads more. In
 roledrake's terms the human leads with a larger alpha_1 (alpha_1 = 1: the
 robot only follows). The law here is roledrake's reading of that principle
 (the paper's own game-theoretic law is not reproduced; the reference is
-quoted from memory, see docs/allocators.md):
+quoted from memory, see docs/guide/allocators.md):
 
     target = low + (high - low) clip((|f| - f_low) / (f_high - f_low), 0, 1)
     alpha_1[k+1] = alpha_1[k] + (h / tau) (target - alpha_1[k])

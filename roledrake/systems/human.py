@@ -1,7 +1,7 @@
 """The simulated operator: intent, arm impedance, delay, noise, saturation.
 
 The operator knows the target and the two areas; the robot does not. Its
-behaviour is built from the motor-control literature (``docs/operator.md``):
+behaviour is built from the motor-control literature (``docs/reference/operator.md``):
 
 * intent: minimum-jerk movements to sub-goals with Fitts-timed corrective
   sub-movements and endpoint scatter

@@ -1,5 +1,5 @@
 """Physiological force of the operator's arm: muscle dynamics, signal-dependent
-noise and tremor, as a chain of Drake C++ primitives (docs/operator.md).
+noise and tremor, as a chain of Drake C++ primitives (docs/reference/operator.md).
 
     u = f_cmd + (c |f_cmd| + floor) sigma_m w_m        (SymbolicVectorSystem)
     f_muscle = H_m(u) + sigma_t H_t(w_t)               (one LinearSystem)

@@ -4,7 +4,7 @@ Minimum-jerk movements (Flash & Hogan 1985) from where the operator
 perceives the panel to a sub-goal: fast to the opening's entrance, then
 slowly into the opening to the target; corrective sub-movements when a
 movement ends off its goal, timed by Fitts' law (Fitts 1954), with endpoint
-scatter proportional to movement length (``docs/operator.md``).
+scatter proportional to movement length (``docs/reference/operator.md``).
 
 The plan is a vector ``[p_a (n), p_b (n), t_a, duration, goal, phase]``:
 the movement runs from ``p_a`` to ``p_b`` over ``duration`` s from ``t_a``

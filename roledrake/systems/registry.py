@@ -1,5 +1,5 @@
 """Which allocator a scenario runs: the built-ins by name, any other from
-``"package.module:factory"`` (docs/allocators.md).
+``"package.module:factory"`` (docs/guide/allocators.md).
 
 Workers of a sweep rebuild the allocator from the scenario's YAML, so a
 user's factory only needs to be importable there.

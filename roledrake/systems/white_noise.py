@@ -1,5 +1,5 @@
 """Standard-normal white noise on a fixed 1 ms grid, the same sample path at
-every time step (common random numbers; docs/readings.md, decision 14).
+every time step (common random numbers; docs/reference/sensing.md, "The noise grid").
 
 A ``RandomSource`` sampled every tick h draws its own sequence at each h,
 so runs at h = 0.5, 1 and 2 ms of one seed differ in their noise as much as

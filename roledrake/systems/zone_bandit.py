@@ -1,5 +1,5 @@
 """roledrake's zone bandit: one role per position zone, learned from the
-cost accrued in that zone (docs/allocators.md, "zone_bandit").
+cost accrued in that zone (docs/guide/allocators.md, "zone_bandit").
 
 The paper's learner credits each 10 ms learning step with that step's
 cost and must propagate it over 625 fuzzy states; a role held in one

@@ -1,5 +1,5 @@
 """Broken role allocators, one per way to break the allocator contract
-(docs/allocators.md); the tests name them as
+(docs/guide/allocators.md); the tests name them as
 ``broken_allocators:<factory>``."""
 
 import math

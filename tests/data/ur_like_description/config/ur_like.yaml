@@ -1,4 +1,4 @@
-# The panel task on ur_like (see docs/arm.md, "Another arm"): the model and
+# The panel task on ur_like (see docs/reference/arm.md, "Another arm"): the model and
 # its package, its frames, where it stands, and differential IK. Paths are
 # relative to the folder roledrake runs in (here the repository root).
 task: !ArmTaskConfig

@@ -1,18 +1,19 @@
 """Regenerates every figure and generated table that docs/ shows, and
-writes docs/images/manifest.json: each figure with the command that made
-it and the roledrake commit it was made at.
+writes docs/images/manifest.json: each figure (its path in docs/) with
+the command that made it and the roledrake commit it was made at.
 
-Each entry below runs roledrake's own commands (or a script of scripts/)
-into a fresh temporary folder and copies the figures it names into
-docs/images/; a table is rewritten in its page between its markers by
-the command named. The quick entries (about 3 min on 2 cores) are the
+Each entry below runs roledrake's own commands (or a script of scripts/):
+the run figures are copied from a fresh temporary folder into
+docs/images/, a bench writes its board and figures into its own folder
+(docs/bench_results*/), and a table is rewritten in its page between its
+markers by the command named. The quick entries (about 3 min on 2 cores) are the
 ones tests/test_figures.py regenerates and compares with the committed
 figures; the rest run the bench (about 20 min), the learning curves, the
 reproduction (about 30 min) and Stable-Baselines3's PPO (only with the
 ``rl`` extra installed; skipped with a line otherwise).
 
 Run: python scripts/regenerate_figures.py [--quick] [--only NAME ...]
-                                          [--images DIR] [--workers N]
+                                          [--docs DIR] [--workers N]
 ``--record NAME --made-at COMMIT`` lists in the manifest the figures of
 entry NAME that its command made outside this script (at COMMIT).
 """
@@ -31,19 +32,19 @@ from pathlib import Path
 from typing import Callable, Dict, List, Sequence, Tuple
 
 ROOT = Path(__file__).resolve().parents[1]
-IMAGES = ROOT / "docs" / "images"
-MANIFEST = "manifest.json"
+DOCS = ROOT / "docs"
+MANIFEST = Path("images") / "manifest.json"
 # The page whose claims table the reproduction rewrites.
-REPRODUCTION_PAGE = ROOT / "docs" / "reproduction.md"
+REPRODUCTION_PAGE = DOCS / "report.md"
 ROLEDRAKE = (sys.executable, "-m", "roledrake")
 
 
 @dataclasses.dataclass
 class Entry:
-    """One generator: ``run(tmp, images, workers)`` makes ``figures``
-    (names in docs/images, or glob patterns: the bench draws no figure
-    of a column that is 0 throughout) with the shell ``command`` shown in
-    the manifest; ``quick`` ones take seconds to a minute or two."""
+    """One generator: ``run(tmp, docs, workers)`` makes ``figures``
+    (paths in ``docs``, or glob patterns: the bench draws no figure of a
+    column that is 0 throughout) with the shell ``command`` shown in the
+    manifest; ``quick`` ones take seconds to a minute or two."""
 
     name: str
     command: str
@@ -60,84 +61,100 @@ def _call(*args: str) -> None:
                    env=dict(os.environ, PYTHONPATH=str(ROOT)))
 
 
-def _copy(folder: Path, images: Path, pairs: Sequence[Tuple[str, str]]):
+def _copy(folder: Path, docs: Path, pairs: Sequence[Tuple[str, str]]):
+    """Copies each (file of ``folder``, name in docs/images) pair."""
+    (docs / "images").mkdir(parents=True, exist_ok=True)
     for source, target in pairs:
-        shutil.copyfile(folder / source, images / target)
+        shutil.copyfile(folder / source, docs / "images" / target)
 
 
-def _one_dof_run(tmp: Path, images: Path, workers: int) -> None:
+def _one_dof_run(tmp: Path, docs: Path, workers: int) -> None:
     _call(*ROLEDRAKE, "run", "--task", "one_dof", "--no-record", "--quiet",
           "--out", str(tmp))
-    _copy(tmp, images, (("learning_curve.png", "learning_curve_one_dof.png"),
+    _copy(tmp, docs, (("learning_curve.png", "learning_curve_one_dof.png"),
                         ("last_episode.png", "last_episode_one_dof.png")))
 
 
-def _tiny_reproduction(tmp: Path, images: Path, workers: int) -> None:
+def _tiny_reproduction(tmp: Path, docs: Path, workers: int) -> None:
     _call(*ROLEDRAKE, "reproduce", "--preset", "tiny", "--workers",
           str(workers), "--out", str(tmp))
-    _copy(tmp, images, ((f"{stem}.png", f"tiny_{stem}.png") for stem in (
+    _copy(tmp, docs, ((f"{stem}.png", f"tiny_{stem}.png") for stem in (
         "fig08_oes", "fig09_completion_time", "fig13_weights")))
 
 
-def _recording(tmp: Path, images: Path, workers: int) -> None:
+def _recording(tmp: Path, docs: Path, workers: int) -> None:
     _call(*ROLEDRAKE, "run", "--episodes", "1", "--quiet", "--out",
           str(tmp))
     _call(sys.executable, "scripts/screenshot_recording.py",
-          str(tmp / "recording.html"), str(images / "recording"), "2.0",
+          str(tmp / "recording.html"), str(docs / "images" / "recording"),
+          "2.0",
           "6.5")
 
 
-def _live(tmp: Path, images: Path, workers: int) -> None:
+def _live(tmp: Path, docs: Path, workers: int) -> None:
     _call(sys.executable, "scripts/screenshot_live.py", str(tmp / "live"),
-          str(images / "live.png"))
+          str(docs / "images" / "live.png"))
 
 
-def _bench(tmp: Path, images: Path, workers: int) -> None:
+def _bench(tmp: Path, docs: Path, workers: int) -> None:
     _call(*ROLEDRAKE, "bench", "--workers", str(workers), "--out",
-          "docs/bench_results", "--docs", str(images.parent))
-    _call(sys.executable, "scripts/ablation_table.py", "docs/bench_results")
+          str(docs / "bench_results"))
+    _call(sys.executable, "scripts/ablation_table.py",
+          str(docs / "bench_results"))
 
 
-def _learning_curves(tmp: Path, images: Path, workers: int) -> None:
+def _arm_bench(tmp: Path, docs: Path, workers: int) -> None:
+    _call(*ROLEDRAKE, "bench", "--preset", "arm", "--workers", str(workers),
+          "--out", str(docs / "bench_results_arm"))
+
+
+def _learning_curves(tmp: Path, docs: Path, workers: int) -> None:
     _call(sys.executable, "scripts/learning_curves.py", "--workers",
-          str(workers), "--figure", str(images / "learning_curves.png"))
+          str(workers), "--figure",
+          str(docs / "images" / "learning_curves.png"))
 
 
-def _reproduction(tmp: Path, images: Path, workers: int) -> None:
+def _reproduction(tmp: Path, docs: Path, workers: int) -> None:
     _call(sys.executable, "scripts/reproduce.py", "--workers", str(workers),
           "--out", str(tmp / "reproduction"), "--update",
           str(REPRODUCTION_PAGE))
 
 
-def _ppo(tmp: Path, images: Path, workers: int) -> None:
+def _ppo(tmp: Path, docs: Path, workers: int) -> None:
     _call(sys.executable, "scripts/train_sb3.py", "--workers", str(workers),
           "--out", str(tmp / "ppo"), "--figure",
-          str(images / "rl_ppo_curve.png"))
+          str(docs / "images" / "rl_ppo_curve.png"))
 
 
 ENTRIES = (
     Entry("one_dof_run", "roledrake run --task one_dof",
-          ("learning_curve_one_dof.png", "last_episode_one_dof.png"),
+          ("images/learning_curve_one_dof.png",
+           "images/last_episode_one_dof.png"),
           _one_dof_run, quick=True),
     Entry("tiny_reproduction", "roledrake reproduce --preset tiny",
-          ("tiny_fig08_oes.png", "tiny_fig09_completion_time.png",
-           "tiny_fig13_weights.png"), _tiny_reproduction, quick=True),
+          ("images/tiny_fig08_oes.png",
+           "images/tiny_fig09_completion_time.png",
+           "images/tiny_fig13_weights.png"), _tiny_reproduction, quick=True),
     Entry("recording", "roledrake run --episodes 1, then "
           "scripts/screenshot_recording.py recording.html at 2.0 and 6.5 s",
-          ("recording_2.0s.png", "recording_6.5s.png"), _recording,
-          quick=True, needs="playwright"),
+          ("images/recording_2.0s.png", "images/recording_6.5s.png"),
+          _recording, quick=True, needs="playwright"),
     Entry("live", "scripts/screenshot_live.py (roledrake live --task "
           "one_dof, driven by the keyboard in headless Chromium)",
-          ("live.png",), _live, quick=True, needs="playwright"),
-    Entry("bench", "roledrake bench --out docs/bench_results --docs docs; "
+          ("images/live.png",), _live, quick=True, needs="playwright"),
+    Entry("bench", "roledrake bench --out docs/bench_results; "
           "scripts/ablation_table.py docs/bench_results (the table of "
-          "docs/allocators.md)", ("bench_*.png",), _bench),
+          "docs/guide/allocators.md)", ("bench_results/bench_*.png",),
+          _bench),
+    Entry("arm_bench", "roledrake bench --preset arm --out "
+          "docs/bench_results_arm", ("bench_results_arm/bench_*.png",),
+          _arm_bench),
     Entry("learning_curves", "scripts/learning_curves.py",
-          ("learning_curves.png",), _learning_curves),
+          ("images/learning_curves.png",), _learning_curves),
     Entry("reproduction", "scripts/reproduce.py --update (the claims "
           "table of the reproduction page)", (), _reproduction),
     Entry("ppo", "scripts/train_sb3.py (the rl extra)",
-          ("rl_ppo_curve.png",), _ppo, needs="stable_baselines3"),
+          ("images/rl_ppo_curve.png",), _ppo, needs="stable_baselines3"),
 )
 
 
@@ -151,16 +168,16 @@ def commit() -> str:
                                      "roledrake") else "")
 
 
-def read_manifest(images: Path) -> Dict[str, Dict[str, str]]:
-    path = images / MANIFEST
+def read_manifest(docs: Path) -> Dict[str, Dict[str, str]]:
+    path = docs / MANIFEST
     return json.loads(path.read_text()) if path.is_file() else {}
 
 
-def regenerate(entries: Sequence[Entry], images: Path, workers: int
+def regenerate(entries: Sequence[Entry], docs: Path, workers: int
                ) -> List[str]:
-    """Runs ``entries`` and updates the manifest; the names of the
-    entries skipped (a missing module)."""
-    manifest, skipped = read_manifest(images), []
+    """Runs ``entries`` into ``docs`` and updates its manifest; the names
+    of the entries skipped (a missing module)."""
+    manifest, skipped = read_manifest(docs), []
     for entry in entries:
         if entry.needs and importlib.util.find_spec(entry.needs) is None:
             print(f"{entry.name}: skipped ({entry.needs} is not "
@@ -169,29 +186,29 @@ def regenerate(entries: Sequence[Entry], images: Path, workers: int
             continue
         print(f"{entry.name}: {entry.command}", flush=True)
         started = time.perf_counter()
-        before = {path.name: path.stat().st_mtime_ns
-                  for path in images.glob("*.png")}
+        before = {path: path.stat().st_mtime_ns
+                  for path in docs.glob("**/*.png")}
         with tempfile.TemporaryDirectory() as tmp:
-            entry.run(Path(tmp), images, workers)
+            entry.run(Path(tmp), docs, workers)
         made = commit()
         for pattern in entry.figures:
             # Only the figures this run wrote (not an older one left over).
-            found = sorted(path for path in images.glob(pattern)
-                           if path.stat().st_mtime_ns != before.get(
-                               path.name))
+            found = sorted(path for path in docs.glob(pattern)
+                           if path.stat().st_mtime_ns != before.get(path))
             if not found:
                 raise SystemExit(f"{entry.name}: {pattern} was not made")
             for figure in found:
-                manifest[figure.name] = {"command": entry.command,
-                                         "made_at": made}
+                manifest[figure.relative_to(docs).as_posix()] = {
+                    "command": entry.command, "made_at": made}
         print(f"  {time.perf_counter() - started:.0f} s", flush=True)
-        write_manifest(images, manifest)
+        write_manifest(docs, manifest)
     return skipped
 
 
-def write_manifest(images: Path, manifest: Dict[str, Dict[str, str]]):
-    (images / MANIFEST).write_text(json.dumps(manifest, indent=1,
-                                              sort_keys=True) + "\n")
+def write_manifest(docs: Path, manifest: Dict[str, Dict[str, str]]):
+    (docs / MANIFEST).parent.mkdir(parents=True, exist_ok=True)
+    (docs / MANIFEST).write_text(json.dumps(manifest, indent=1,
+                                            sort_keys=True) + "\n")
 
 
 def main() -> int:
@@ -200,7 +217,7 @@ def main() -> int:
                         help="only the entries that take a minute or two")
     parser.add_argument("--only", nargs="+", metavar="NAME",
                         choices=[entry.name for entry in ENTRIES])
-    parser.add_argument("--images", type=Path, default=IMAGES)
+    parser.add_argument("--docs", type=Path, default=DOCS)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--record", metavar="NAME",
                         choices=[entry.name for entry in ENTRIES])
@@ -208,18 +225,18 @@ def main() -> int:
     args = parser.parse_args()
     if args.record:
         entry = next(e for e in ENTRIES if e.name == args.record)
-        manifest = read_manifest(args.images)
+        manifest = read_manifest(args.docs)
         for pattern in entry.figures:
-            for figure in sorted(args.images.glob(pattern)):
-                manifest[figure.name] = {"command": entry.command,
-                                         "made_at": args.made_at or commit()}
-        write_manifest(args.images, manifest)
+            for figure in sorted(args.docs.glob(pattern)):
+                manifest[figure.relative_to(args.docs).as_posix()] = {
+                    "command": entry.command,
+                    "made_at": args.made_at or commit()}
+        write_manifest(args.docs, manifest)
         return 0
     entries = [entry for entry in ENTRIES
                if (not args.quick or entry.quick)
                and (not args.only or entry.name in args.only)]
-    args.images.mkdir(parents=True, exist_ok=True)
-    regenerate(entries, args.images.resolve(), args.workers)
+    regenerate(entries, args.docs.resolve(), args.workers)
     return 0
 
 

@@ -1,6 +1,6 @@
-"""Every figure docs/ shows is made by scripts/regenerate_figures.py: the
-manifest it writes (docs/images/manifest.json) names each figure and its
-command, and the quick matplotlib figures regenerated now match the
+"""Every figure under docs/ is made by scripts/regenerate_figures.py:
+the manifest it writes (docs/images/manifest.json) names each figure and
+its command, and the quick matplotlib figures regenerated now match the
 committed ones (so they are those of the current code)."""
 
 import importlib.util
@@ -12,7 +12,7 @@ import pytest
 from matplotlib.image import imread
 
 ROOT = Path(__file__).parents[1]
-IMAGES = ROOT / "docs" / "images"
+DOCS = ROOT / "docs"
 SCRIPT = ROOT / "scripts" / "regenerate_figures.py"
 
 
@@ -25,12 +25,13 @@ def _script():
 
 
 def _manifest():
-    return json.loads((IMAGES / "manifest.json").read_text())
+    return json.loads((DOCS / "images" / "manifest.json").read_text())
 
 
 def test_every_docs_image_is_in_the_manifest_with_its_command():
     manifest = _manifest()
-    images = {path.name for path in IMAGES.glob("*.png")}
+    images = {path.relative_to(DOCS).as_posix()
+              for path in DOCS.glob("**/*.png")}
     assert images - set(manifest) == set(), "made by no listed command"
     assert set(manifest) - images == set(), "listed but missing"
     commands = {entry.command for entry in _script().ENTRIES}
@@ -52,7 +53,7 @@ def test_the_quick_figures_regenerate_as_committed(tmp_path):
     script.regenerate(entries, tmp_path, workers=2)
     for entry in entries:
         for name in entry.figures:
-            made, committed = imread(tmp_path / name), imread(IMAGES / name)
+            made, committed = imread(tmp_path / name), imread(DOCS / name)
             assert made.shape == committed.shape, name
             difference = float(np.abs(made - committed).mean())
             assert difference < 1e-3, (name, difference)

@@ -12,15 +12,20 @@ __all__ = [
     "ArmTaskConfig",
     "ConfigError",
     "OneDofTaskConfig",
+    "RunOutcome",
     "Scenario",
     "default_scenario",
     "load_scenario",
+    "run",
 ]
+# The module of each name that is not in roledrake.config.
+_MODULE = {"run": "roledrake.runs", "RunOutcome": "roledrake.runs"}
 
 
 def __getattr__(name: str):
     """The names above, imported on first use: ``import roledrake.guard``
     (the program's entry point) must not load Drake before its guard."""
     if name in __all__:
-        return getattr(importlib.import_module("roledrake.config"), name)
+        return getattr(importlib.import_module(
+            _MODULE.get(name, "roledrake.config")), name)
     raise AttributeError(f"module 'roledrake' has no attribute {name!r}")

@@ -11,9 +11,9 @@ from pathlib import Path
 from typing import List, Optional
 
 from roledrake.checkpoint import (claim_checkpoint, path_collision,
-                                  resolve_run, run_state, save_checkpoint)
+                                  resolve_run)
 from roledrake.config import TASKS, dump_scenario, load_scenario
-from roledrake.guard import EXIT_FAILURE, Terminated, guarded, interruption
+from roledrake.guard import EXIT_FAILURE, guarded
 from roledrake.io import check_writable
 
 DESCRIPTION = """\
@@ -318,28 +318,17 @@ def _run_claimed(args) -> int:
     check_writable(args.out, "output folder")
     # Imported here so that `roledrake config` and `--help` stay quick.
     from roledrake.progress import Progress
-    from roledrake.provenance import now, provenance
-    from roledrake.results import run_summary, summary_lines, write_run_set
-    from roledrake.runner import EpisodeRunner
+    from roledrake.results import run_summary, summary_lines
+    from roledrake.runs import run
     from roledrake.visualization import start_meshcat
 
-    started_at = now()
     meshcat = (start_meshcat(args.verbose) if scenario.visualization.record
                else None)
-    started = time.perf_counter()
-    runner = EpisodeRunner(scenario, meshcat, q_table=(
-        saved.q_table if saved is not None else None))
-    total = scenario.episodes
-    results = saved.episode_results() if saved is not None else []
-    resumed = len(results)
+    total, started = scenario.episodes, time.perf_counter()
     bar = Progress(total, "run")
-    bar.update(resumed)
+    bar.update(saved.episodes_done if saved is not None else 0)
 
     def progress(result):
-        results.append(result)
-        if args.checkpoint is not None:
-            save_checkpoint(args.checkpoint,
-                            run_state(scenario, results, runner.q_table))
         bar.update()
         if args.quiet:
             return
@@ -354,37 +343,27 @@ def _run_claimed(args) -> int:
                   f"{result.mean_alpha:.2f}  "
                   f"[{time.perf_counter() - started:6.1f} s]{ending}")
 
-    partial, stopped_by = False, ""
     try:
-        runner.run(progress=progress, start=len(results))
-    except (KeyboardInterrupt, Terminated) as signal_error:
-        if len(results) == resumed:   # nothing new to write
-            raise
-        partial, stopped_by = True, interruption(signal_error)
+        outcome = run(scenario, args.out, meshcat=meshcat,
+                      checkpoint=args.checkpoint, on_episode=progress,
+                      resume=saved, series=args.series,
+                      reference_episodes=args.reference_episodes,
+                      argv=args.argv)
     finally:
         bar.close()
-    # The files go to a staging folder and into args.out as one set
-    # (roledrake.io.ResultSet): an error or a second Ctrl-C while they
-    # are written leaves the folder's previous set as it was.
-    recorded = scenario.visualization.record_episode % total
-    files, removed = write_run_set(
-        args.out, scenario, results, runner.q_table,
-        provenance(started_at, args.argv), partial, args.series,
-        args.reference_episodes,
-        meshcat if meshcat is not None and recorded < len(results) else None,
-        runner.system.visualizer)
-    for line in summary_lines(run_summary(scenario, results, partial)):
+    for line in summary_lines(run_summary(scenario, outcome.results,
+                                          outcome.partial)):
         print(line)
     print(f"  wall time {time.perf_counter() - started:.1f} s")
-    for name, path in files.items():
+    for name, path in outcome.files.items():
         print(f"  {name}: {path}")
-    if removed:
+    if outcome.removed:
         print(f"  removed from an earlier run in {args.out}: "
-              + ", ".join(path.name for path in removed))
-    if partial:
-        print(f"roledrake: error: {stopped_by}; the {len(results)} of {total} "
-              f"episodes completed are written to {args.out}, marked "
-              f"partial", file=sys.stderr)
+              + ", ".join(path.name for path in outcome.removed))
+    if outcome.partial:
+        print(f"roledrake: error: {outcome.stopped_by}; the "
+              f"{len(outcome.results)} of {total} episodes completed are "
+              f"written to {args.out}, marked partial", file=sys.stderr)
         return EXIT_FAILURE
     return 0
 

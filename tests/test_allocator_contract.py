@@ -58,6 +58,7 @@ def test_the_readme_allocator_is_under_twenty_lines():
     assert not any("roledrake" in line for line in lines)
 
 
+@pytest.mark.slow
 def test_a_user_allocator_runs_through_the_command_and_a_sweep(
         user_path, tmp_path):
     out = tmp_path / "run"
@@ -111,6 +112,7 @@ def test_an_alpha_leaving_the_range_stops_the_episode(user_path):
     assert result.status.endswith("outside [0.1, 1] at t = 0.157 s")
 
 
+@pytest.mark.slow
 def test_the_command_names_the_field_of_a_broken_allocator(user_path,
                                                            tmp_path):
     done = subprocess.run(
@@ -158,6 +160,7 @@ def test_an_allocator_without_learned_state_checkpoints_and_resumes():
         EpisodeRunner(scenario, q_table=np.zeros((625, 6)))
 
 
+@pytest.mark.slow
 def test_a_user_allocator_goes_on_the_bench(user_path, tmp_path):
     params = [arg for item in THRESHOLD[1:] for arg in ("--set", item)]
     subprocess.run(

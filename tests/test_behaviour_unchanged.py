@@ -57,6 +57,7 @@ def test_the_stored_columns_are_found_under_their_new_names():
     assert set(renamed.values()) <= set(EPISODE_COLUMNS)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("task, episodes, before", [
     ("one_dof", 3, "one_dof_3_episodes.csv"),
     ("arm", 2, "arm_2_episodes.csv"),

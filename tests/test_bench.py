@@ -254,6 +254,7 @@ def test_the_guard_wraps_a_learner_that_still_trains():
     assert scenario.allocator.oscillation_guard.enabled
 
 
+@pytest.mark.slow
 def test_the_tiny_preset_trains_then_scores_every_entry(tmp_path,
                                                        monkeypatch):
     monkeypatch.setenv("ROLEDRAKE_CACHE", str(tmp_path))
@@ -290,6 +291,7 @@ def test_the_tiny_preset_trains_then_scores_every_entry(tmp_path,
                if time.phase != "oracle")
 
 
+@pytest.mark.slow
 def test_a_chained_job_starts_from_its_parent_on_any_executor():
     from concurrent.futures import ProcessPoolExecutor
 
@@ -341,6 +343,22 @@ def test_the_times_file_reads_back(tmp_path):
     assert back[1].episodes == 40 and np.isnan(back[1].cpu_time)
 
 
+def test_a_column_all_zero_on_every_unit_is_named_for_skipping():
+    # The choice the figures' writer makes, without drawing a figure.
+    from roledrake.experiments.bench_figures import all_zero, figure_name
+    runs = [_run(name, op, value) for name, value in
+            (("fixed 0.4", 10.0), (ORACLE, 11.0), ("mine", 5.0))
+            for op in (1, 2)]
+    board = leaderboard(runs, "fixed 0.4")
+    assert all_zero(runs, board, "violations")
+    assert all_zero(runs, board, "time_outside")
+    assert not all_zero(runs, board, "thf_integral")
+    runs[-1].episodes[0]["violations"] = 1
+    assert not all_zero(runs, board, "violations")
+    assert figure_name("thf_integral") == "bench_thf_N_s.png"
+
+
+@pytest.mark.slow
 def test_bench_figures_skip_an_all_zero_column_and_keep_linear_axes(
         tmp_path, monkeypatch):
     from roledrake.experiments.bench_figures import plot_column, plot_columns

@@ -7,6 +7,9 @@ import pytest
 
 from roledrake import bench
 
+# Every figure is a set of runs (minutes in all).
+pytestmark = pytest.mark.slow
+
 POLICIES = ["fixed 0.2", "fixed 0.4", "fixed 1.0", "learning (5 ep.)"]
 # At alpha_1 0.2 the loop of the precision phase is unstable (stiff arm,
 # light admittance: docs/bench_validity.md): its totals are those of a

@@ -7,9 +7,12 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 BENCHMARKS = Path(__file__).resolve().parent.parent / "benchmarks"
 
 
+@pytest.mark.slow
 def test_quick_benchmark_prints_every_figure(tmp_path):
     table = tmp_path / "bench.csv"
     completed = subprocess.run(
@@ -98,6 +101,7 @@ def test_profile_sorts_a_sample_by_its_innermost_named_frame():
     assert counts == {"differential IK (QP)": 1, p.PYTHON: 1, p.UNWOUND: 1}
 
 
+@pytest.mark.slow
 def test_tick_cost_prints_both_costs_and_their_ratio():
     completed = subprocess.run(
         [sys.executable, str(BENCHMARKS / "tick_cost.py"), "--task",

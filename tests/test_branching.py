@@ -15,6 +15,7 @@ def _scenario(task, schedule, *overrides):
         *schedule_mode(schedule), *overrides])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("task, schedules, overrides", [
     # Whole 1-DOF installations: parting in the approach and the insertion.
     ("one_dof", [(0.4, 0.2, 0.1), (0.4, 0.2, 1.0), (0.4, 1.0, 0.1),

@@ -144,6 +144,7 @@ _WRITER = textwrap.dedent("""
 """)
 
 
+@pytest.mark.slow
 def test_the_previous_checkpoint_survives_kills_mid_write(tmp_path):
     scenario = load_scenario(task="one_dof")
     yaml_file = tmp_path / "scenario.yaml"

@@ -14,6 +14,7 @@ import copy
 import math
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -288,6 +289,7 @@ def invalid_scenarios(draw):
     return scenario, expected
 
 
+@pytest.mark.slow
 @settings(max_examples=600, deadline=None,
           suppress_health_check=[HealthCheck.too_slow])
 @given(invalid_scenarios())
@@ -302,6 +304,7 @@ def test_every_invalid_scenario_is_refused_naming_its_field(case):
         raise AssertionError(f"accepted an invalid {field}")
 
 
+@pytest.mark.slow
 @settings(max_examples=100, deadline=None,
           suppress_health_check=[HealthCheck.too_slow])
 @given(valid_scenarios())

@@ -53,8 +53,11 @@ def _built_classes(system):
             type(system.metrics), sensor)
 
 
+# The 1-DOF case stays in the fast tier: the plain reference systems are
+# checked there too.
 @pytest.mark.parametrize("task, time_limit, rtol", [
-    ("one_dof", 1.5, 1e-12), ("arm", 0.6, 1e-9)])
+    ("one_dof", 1.5, 1e-12),
+    pytest.param("arm", 0.6, 1e-9, marks=pytest.mark.slow)])
 def test_optimised_diagram_matches_plain_reference(task, time_limit, rtol):
     scenario = load_scenario(task=task, overrides=[
         f"task.time_limit={time_limit}", "visualization.record=false"])
@@ -84,6 +87,7 @@ def test_optimised_diagram_matches_plain_reference(task, time_limit, rtol):
     assert np.ptp(optimised_logs["alpha"]) > 0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("transition", [
     ["admittance.role_transition=step"],
     ["admittance.role_transition=rate_limit", "admittance.role_rate_limit=2"],
@@ -109,6 +113,7 @@ def test_role_transitions_match_the_reference_on_one_dof(transition):
     assert np.ptp(optimised_logs["alpha"]) > 0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("operator", [
     ["operator.noise_model=white_per_tick",
      "operator.impedance_adaptation=false"],
@@ -152,6 +157,7 @@ def test_symbolic_region_matches_float_checks(task):
     assert len(kinds) == 3  # outside, allowed, reached all sampled
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("task, time_limit, rtol, parameter", [
     ("one_dof", 1.5, 1e-12, "admittance.mass"),
     ("one_dof", 1.5, 1e-12, "operator.hand_mass"),

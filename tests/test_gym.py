@@ -29,6 +29,7 @@ def _episode(env, action, seed):
     return rewards, info
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("space, action", [
     ("continuous", np.array([0.6])), ("discrete", 3)])  # actions[3] = 0.6
 def test_a_fixed_role_through_the_env_scores_as_the_runner(space, action):
@@ -84,6 +85,7 @@ def test_gymnasium_accepts_the_env():
     assert observation.shape == (5,) and observation[4] == np.float32(0.4)
 
 
+@pytest.mark.slow
 def test_two_workers_under_async_vector_env_step_as_one_env():
     # "spawn": each worker imports pydrake afresh (forking a process that
     # holds Drake's diagrams is not something Drake supports).

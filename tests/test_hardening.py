@@ -96,6 +96,7 @@ UNACTUATED_URDF = "\n".join(
     and "actuator" not in line and "<type>" not in line)
 
 
+# Its run makes the tests that use it slow (the fast tier never builds it).
 @pytest.fixture(scope="module")
 def d(tmp_path_factory):
     """A folder of saved data (a checkpoint, its run's results) and bad
@@ -338,6 +339,7 @@ def _check_one_line(code, captured, problem, before, d):
     load_checkpoint(d / "done.ckpt")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind, argv, problem", CASES,
                          ids=[f"{k}{i}:{p[:30]}" for i, (k, _, p)
                               in enumerate(CASES)])
@@ -349,6 +351,7 @@ def test_a_bad_input_is_one_line_exit_2_and_loses_nothing(
     _check_one_line(code, capsys.readouterr(), problem, before, d)
 
 
+@pytest.mark.slow
 def test_a_second_run_on_a_checkpoint_in_use_is_refused(d, capsys):
     before = _snapshot(d)
     with claim_checkpoint(d / "done.ckpt"):   # as a running run holds it
@@ -358,6 +361,7 @@ def test_a_second_run_on_a_checkpoint_in_use_is_refused(d, capsys):
     _check_one_line(code, capsys.readouterr(), "in use", before, d)
 
 
+@pytest.mark.slow
 def test_a_full_disk_names_the_file(d, capsys, monkeypatch):
     before = _snapshot(d)
 
@@ -371,6 +375,7 @@ def test_a_full_disk_names_the_file(d, capsys, monkeypatch):
                     "episodes.csv': No space left", before, d)
 
 
+@pytest.mark.slow
 def test_a_comment_only_or_empty_file_is_refused(d, capsys):
     # Issue 26: a config given but holding no settings is most likely a
     # mistake (the wrong file, /dev/null); "{}" means the defaults.
@@ -382,6 +387,7 @@ def test_a_comment_only_or_empty_file_is_refused(d, capsys):
                         f"{name}: has no settings", before, d)
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None,
           suppress_health_check=[HealthCheck.too_slow,
                                  HealthCheck.function_scoped_fixture])
@@ -449,6 +455,7 @@ def _wait_for_library(process, name, timeout=60.0):
     raise AssertionError(f"{name} was never loaded")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("moment", ["numpy", "libdrake", 0.35, 0.5])
 def test_ctrl_c_during_start_up_is_one_line(d, moment):
     """Ctrl-C while the imports run (numpy, then Drake's library loading)
@@ -464,6 +471,7 @@ def test_ctrl_c_during_start_up_is_one_line(d, moment):
     _check_signal(process.returncode, err, "interrupted", d)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("signum, word", [(signal.SIGTERM, "terminated"),
                                           (signal.SIGINT, "interrupted")])
 def test_a_signal_mid_run_is_one_line_and_keeps_the_checkpoint(
@@ -499,6 +507,7 @@ def _children(pid):
     return children
 
 
+@pytest.mark.slow
 def test_sigterm_stops_a_reproductions_running_workers(d):
     """The default reproduction's first runs take minutes; SIGTERM mid-run
     cancels what has not started and kills the running workers instead of

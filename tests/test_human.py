@@ -86,6 +86,7 @@ def test_force_saturates():
     assert _force(human, context) == pytest.approx(20.0)
 
 
+@pytest.mark.slow
 def test_signal_dependent_noise_has_the_stated_spread():
     human, context, geometry = _human(noise_coefficient=0.1, noise_floor=0.0,
                                       stiffness_transport=100.0)

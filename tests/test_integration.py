@@ -10,6 +10,9 @@ import pytest
 from roledrake.config import load_scenario
 from roledrake.runner import EpisodeRunner
 
+# Whole learning runs, on the arm too.
+pytestmark = pytest.mark.slow
+
 # The arm's panel follows the admittance command within this (m), with the
 # previous operator (white noise per tick, fixed impedance).
 ARM_TRACKING_TOLERANCE = 0.005

@@ -97,6 +97,7 @@ def _check_folder(out):
     return run
 
 
+@pytest.mark.slow
 @browser_test
 def test_keyboard_trial_reaches_the_target_and_alpha_learns(tmp_path):
     out = tmp_path / "live"
@@ -130,6 +131,7 @@ def test_keyboard_trial_reaches_the_target_and_alpha_learns(tmp_path):
     assert np.ptp(alpha) > 0.0, "the learning allocator changed alpha_1"
 
 
+@pytest.mark.slow
 @browser_test
 def test_gamepad_stick_drives_the_trial(tmp_path):
     out = tmp_path / "pad"

@@ -5,6 +5,7 @@ in the logged state wherever that argmax is unique; and its arithmetic on
 a hand-made log."""
 
 import numpy as np
+import pytest
 
 from roledrake import bench
 from roledrake.experiments.mechanism import (ACTION_LAG, encoder_of,
@@ -21,6 +22,7 @@ def _agreement(lag, states, alpha, table, actions):
     return float(np.mean(np.isclose(best, alpha[lag:lag + steps])[unique]))
 
 
+@pytest.mark.slow
 def test_the_role_after_a_step_is_the_next_alpha_sample():
     limit = ["task.time_limit=2.5"]
     learner = EpisodeRunner(bench.scenario_for("one_dof", [], limit))

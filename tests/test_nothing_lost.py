@@ -261,6 +261,7 @@ def test_an_empty_mapping_means_the_defaults(tmp_path, capsys):
 # whole (issue 26: leaderboard.md and times.csv were the new run's, the 11
 # other files the old run's).
 
+@pytest.mark.slow
 def test_an_interrupted_bench_write_keeps_the_previous_bench(
         tmp_path, monkeypatch, capsys):
     out = tmp_path / "bench"

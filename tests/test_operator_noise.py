@@ -39,6 +39,7 @@ def test_lyapunov_variance_of_a_first_order_lag():
     assert stationary_variance(A, B, C) == pytest.approx(1 / (2 * 0.07))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("noise", ["motor", "tremor"])
 def test_force_noise_sd_and_spectrum_do_not_depend_on_the_time_step(noise):
     motor = noise == "motor"

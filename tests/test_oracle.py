@@ -31,11 +31,13 @@ def _oracle(search, counted=None, on_reused=lambda path: None):
                              on_reused)
 
 
+# Its run makes the tests that use it slow (the fast tier never builds it).
 @pytest.fixture(scope="module")
 def exhaustive():
     return _oracle("exhaustive", COUNTED)
 
 
+@pytest.mark.slow
 def test_progress_counts_every_installation_the_oracle_runs(exhaustive):
     # Each schedule on the training seed, then the best fixed role and the
     # oracle on each held-out seed (one run when they are the same).
@@ -46,6 +48,7 @@ def test_progress_counts_every_installation_the_oracle_runs(exhaustive):
         assert pool_size(CountingExecutor(pool, print)) == 3
 
 
+@pytest.mark.slow
 def test_exhaustive_oracle_picks_the_lowest_training_oes(exhaustive):
     result = exhaustive
     assert len(result.train) == 8
@@ -61,6 +64,7 @@ def test_exhaustive_oracle_picks_the_lowest_training_oes(exhaustive):
     assert row["oracle / best fixed"] == result.ratio.text()
 
 
+@pytest.mark.slow
 def test_a_rerun_reads_the_result_file_instead_of_running(exhaustive):
     counted, reused = [], []
     again = _oracle("exhaustive", counted, reused.append)
@@ -74,6 +78,9 @@ def test_a_rerun_reads_the_result_file_instead_of_running(exhaustive):
     assert stored["oracle"] == list(exhaustive.oracle)
 
 
+# Slow with the exhaustive fixture: it reads the result file that search
+# wrote (plain == 0).
+@pytest.mark.slow
 def test_a_changed_scenario_or_code_makes_a_new_key(monkeypatch):
     size = ex.OracleSize("exhaustive", (0,), (100, 101), actions=(0.2, 0.4))
     plain = installations_left("one_dof", size, LIMIT)
@@ -108,6 +115,7 @@ def test_a_result_file_that_is_not_one_is_ignored(tmp_path, monkeypatch):
     assert oracle_cache.read(search) is None
 
 
+@pytest.mark.slow
 def test_coordinate_descent_tries_fewer_and_never_worsens(exhaustive):
     descent = _oracle("coordinate")
     assert set(descent.train) < set(exhaustive.train)
@@ -156,6 +164,31 @@ def test_oracle_verdict_follows_the_paired_interval(oracle, verdict):
     assert ratio_ci(oracle, [100.0] * 3).text(2) in measured
 
 
+def test_roledrake_oracle_prints_and_writes_the_result_it_is_given(
+        tmp_path, monkeypatch, capsys):
+    # The command around a search (none is run): its table, its cost line
+    # and the record in oracle.json.
+    from roledrake.experiments import oracle_command as command
+    result = _result([90.0, 88.0, 91.0], [100.0, 100.0, 100.0])
+    monkeypatch.setattr(command, "installations_left", lambda *a: 0)
+    monkeypatch.setattr(command, "run_oracle",
+                        lambda *args, **kwargs: result)
+    out = tmp_path / "oracle"
+    assert command.oracle_command(["one_dof"], 1, out, "the command") == 0
+    printed = capsys.readouterr().out
+    assert ("one_dof: 2 schedules x 1 training units x 1 installations"
+            in printed)
+    assert "searched now" in printed
+    assert result.ratio.text() in printed
+    record, = json.loads((out / "oracle.json").read_text())
+    assert record["oracle"] == [0.2, 0.4, 0.6]
+    assert record["best_fixed"] == 0.4
+    assert record["held_out_oes"] == {"best_fixed": [100.0] * 3,
+                                      "oracle": [90.0, 88.0, 91.0]}
+    assert "Written by `the command`." in (out / "oracle.md").read_text()
+
+
+@pytest.mark.slow
 def test_roledrake_oracle_writes_its_files_as_one_set(exhaustive, tmp_path,
                                                       monkeypatch, capsys):
     # Issue 26: oracle.json and oracle.md land as one set, with the
@@ -188,6 +221,7 @@ def test_roledrake_oracle_writes_its_files_as_one_set(exhaustive, tmp_path,
     assert {path.name: path.read_bytes() for path in out.iterdir()} == before
 
 
+@pytest.mark.slow
 def test_roledrake_oracle_runs_then_reads_its_search_back(tmp_path,
                                                           monkeypatch,
                                                           capsys):

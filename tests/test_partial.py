@@ -85,6 +85,7 @@ def _files(folder):
     return found
 
 
+@pytest.mark.slow
 def test_an_interrupted_bench_resumes_to_the_uninterrupted_files(
         tmp_path, monkeypatch, capsys):
     bench = ["bench", "--preset", "tiny", "--workers", "2"]
@@ -126,6 +127,7 @@ def test_an_interrupted_bench_resumes_to_the_uninterrupted_files(
           f"on resume; the resumed files equal the uninterrupted ones")
 
 
+@pytest.mark.slow
 def test_a_resume_of_another_configuration_is_refused(tmp_path,
                                                       monkeypatch, capsys):
     out = tmp_path / "bench"
@@ -157,6 +159,7 @@ REDUCED = dataclasses.replace(
     sensitivity_seeds=(), time_limit=0.6)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("preset", [
     REDUCED, pytest.param(PRESETS["tiny"], marks=pytest.mark.slow)],
     ids=["reduced", "tiny"])
@@ -204,6 +207,7 @@ def run_folder(tmp_path):
     return out
 
 
+@pytest.mark.slow
 def test_an_interrupted_evaluation_keeps_its_seeds(run_folder, tmp_path,
                                                    monkeypatch, capsys):
     evaluate = ["evaluate", str(run_folder), "--seeds", "5", "6", "7", "8",
@@ -232,6 +236,7 @@ def test_an_interrupted_evaluation_keeps_its_seeds(run_folder, tmp_path,
     load(run_folder)
 
 
+@pytest.mark.slow
 def test_a_terminated_evaluation_process_keeps_its_seeds(run_folder):
     """SIGTERM to a real process: one line, status 2, the seeds done
     kept."""

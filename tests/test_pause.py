@@ -25,6 +25,7 @@ def _assert_same(a, b):
         np.testing.assert_array_equal(a.series[name], b.series[name])
 
 
+@pytest.mark.slow
 def test_stepping_between_every_two_ticks_changes_nothing():
     """A caller's (or the visualizer's) steps off the tick grid must not
     end the episode there: it ends on the tick it ends on in one go."""
@@ -40,6 +41,7 @@ def test_stepping_between_every_two_ticks_changes_nothing():
     _assert_same(whole, stepped)
 
 
+@pytest.mark.slow
 def test_a_paused_episode_resumes_bit_for_bit_after_going_on():
     scenario = _scenario()
     whole_runner = EpisodeRunner(scenario)
@@ -75,6 +77,7 @@ def test_pause_is_refused_on_a_tick_and_resume_after_a_new_start():
         runner.pause()
 
 
+@pytest.mark.slow
 def test_an_episode_run_on_past_its_end_is_cut_back_to_it():
     """Unrecorded, the runner checks once per learning period, so this
     episode (reached at a tick inside a period) runs on to the period's
@@ -120,6 +123,7 @@ class _StoppedBySystem:
         return self.Stop() if time >= self._after else status
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("before_end, status", [
     (0.0, "reached"),                # it stops the period run on past the end
     (0.5, "stopped by a system"),    # it stops the episode itself

@@ -104,6 +104,7 @@ def test_a_constant_schedule_is_the_fixed_role_bit_for_bit():
     assert np.array_equal(constant.series["f_h"], fixed.series["f_h"])
 
 
+@pytest.mark.slow
 def test_an_episode_switches_at_the_phase_boundaries():
     result = _episode("one_dof", ["learning.mode=schedule",
                                   "learning.schedule=[0.2, 0.6, 0.4]"], 30.0)

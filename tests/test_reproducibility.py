@@ -7,6 +7,7 @@ import itertools
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 
 import numpy as np
+import pytest
 
 from roledrake.config import dump_scenario, load_scenario
 from roledrake.runner import EpisodeRunner
@@ -44,6 +45,7 @@ def test_same_seed_same_bits_in_one_process_and_runner():
     assert (first.q_table != 0).any()
 
 
+@pytest.mark.slow
 def test_same_seed_same_bits_across_processes_and_executors():
     scenarios = [_scenario(seed) for seed in SEEDS]
     serial = [run_scenario(dump_scenario(s), keep_series=2)

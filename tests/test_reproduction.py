@@ -71,6 +71,7 @@ def test_verdicts_when_learning_is_worse():
     assert claim_5.startswith("refuted (fixed better: alpha_1 in {0.1, 0.2")
 
 
+# Its run makes the tests that use it slow (the fast tier never builds it).
 @pytest.fixture(scope="module")
 def tiny_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("reproduction")
@@ -86,6 +87,7 @@ def tiny_run(tmp_path_factory):
     return out, completed.stdout
 
 
+@pytest.mark.slow
 def test_tiny_reproduction_writes_every_figure(tiny_run):
     out, _ = tiny_run
     for stem in ("fig08_oes", "fig08_thf", "fig08_tjerk",
@@ -111,6 +113,7 @@ def test_tiny_reproduction_writes_every_figure(tiny_run):
         float(row["mean"]), float(row["ci_low"])   # numbers, not prose
 
 
+@pytest.mark.slow
 def test_tiny_reproduction_writes_every_report_file_and_keeps_others(
         tiny_run):
     out, stdout = tiny_run
@@ -134,6 +137,7 @@ def test_a_reproduction_removes_only_what_an_earlier_one_wrote(tmp_path):
         "claims.md", MANIFEST, "notes.txt"]
 
 
+@pytest.mark.slow
 def test_tiny_claims_table_has_all_six_claims(tiny_run):
     out, stdout = tiny_run
     table = (out / "claims.md").read_text()

@@ -7,9 +7,13 @@ import sys
 import time
 
 import numpy as np
+import pytest
 
 from roledrake.checkpoint import CheckpointError, load_checkpoint
 from roledrake.cli import main
+
+# Runs killed and resumed in processes of their own.
+pytestmark = pytest.mark.slow
 
 RUN = ["run", "--task", "one_dof", "--no-record", "--quiet",
        "--set", "task.time_limit=0.4", "--set", "learning.period=0.002"]

@@ -51,6 +51,7 @@ def _square_wave(ticks, low, high, half_period, phase=0):
                     high, low)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("limit", [1.0, 2.0, 5.0, 37.5])
 def test_a_rate_limited_role_never_moves_faster_than_its_limit(limit):
     controller, context = _controller(role_transition="rate_limit",
@@ -148,6 +149,7 @@ def _run(kind, *extra, episodes=2):
     return runner, runner.run()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("fixed", [
     ("learning.mode=fixed", "learning.fixed_role=0.2"),
     ("learning.mode=fixed", "learning.fixed_role=0.4",
@@ -160,6 +162,7 @@ def test_a_fixed_role_runs_byte_identical_under_every_setting(fixed):
     assert texts["first_order"].encode() == texts["step"].encode()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", ["rate_limit", "first_order"])
 def test_each_episode_starts_from_the_allocators_first_role(kind):
     # A schedule switches roles (0.1 -> 0.2 -> 0.4) and learns nothing,
@@ -222,6 +225,7 @@ def _realised_roles(kind, *extra):
     return np.array([ticks[k] for k in sorted(ticks)]).T
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("limit", [1.0, 5.0])
 def test_in_a_simulation_the_role_in_effect_never_moves_faster_than_its_limit(
         limit):

@@ -35,6 +35,7 @@ def test_strict_json_writes_null_for_missing_figures():
         "a": None, "b": [None, 1.5], "c": None}
 
 
+@pytest.mark.slow
 def test_a_rerun_clears_its_own_stale_files_only_and_writes_strict_json(
         tmp_path, capsys):
     out = tmp_path / "out"
@@ -129,6 +130,28 @@ def test_version_names_roledrake_and_drake(capsys):
     assert capsys.readouterr().out.strip() == "roledrake 0.1.0 (drake 1.51.1)"
 
 
+def test_python_m_roledrake_runs_the_command_inside_the_guard(capsys,
+                                                              monkeypatch):
+    # roledrake/__main__.py and roledrake/program.py, in this process: the
+    # command line's answer and exit status, and a user's error as one
+    # line with exit status 2.
+    import runpy
+    monkeypatch.setattr(sys, "argv", ["roledrake", "--version"])
+    with pytest.raises(SystemExit) as exit:
+        runpy.run_module("roledrake", run_name="__main__")
+    assert exit.value.code == 0
+    assert capsys.readouterr().out.startswith("roledrake 0.1.0 (drake ")
+    monkeypatch.setattr(sys, "argv",
+                        ["roledrake", "config", "--set", "metrics.w1=abc"])
+    with pytest.raises(SystemExit) as exit:
+        runpy.run_module("roledrake", run_name="__main__")
+    assert exit.value.code == 2
+    error = capsys.readouterr().err
+    assert error.startswith("roledrake: error: ") and "metrics.w1" in error
+    assert error.count("\n") == 1
+
+
+@pytest.mark.slow
 def test_load_and_evaluate_round_trip_bit_for_bit(tmp_path, capsys):
     # A learning run of the tiny reproduction, through the command line.
     plan = ex.Plan(ex.PRESETS["tiny"])
@@ -168,6 +191,7 @@ def test_load_and_evaluate_round_trip_bit_for_bit(tmp_path, capsys):
         assert row["status"] == episode["status"]
 
 
+@pytest.mark.slow
 def test_ctrl_c_keeps_the_completed_episodes_marked_partial(tmp_path):
     out = tmp_path / "interrupted"
     process = subprocess.Popen(

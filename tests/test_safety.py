@@ -108,6 +108,7 @@ def test_the_allocator_refuses_roles_below_a_tenth():
             LearningConfig(), actions=[0.05, 0.4], initial_role=0.4), 625)
 
 
+@pytest.mark.slow
 def test_default_limits_do_not_bind_in_a_default_episode():
     def run(*overrides):
         scenario = load_scenario(task="one_dof", overrides=[

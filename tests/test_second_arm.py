@@ -28,6 +28,7 @@ def in_repository(monkeypatch):
     monkeypatch.chdir(DATA.parent.parent)
 
 
+@pytest.mark.slow
 def test_the_example_runs_from_the_command_line(in_repository, tmp_path,
                                                 capsys):
     assert main(["run", "--config", str(CONFIG), "--episodes", "1",

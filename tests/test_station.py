@@ -250,6 +250,7 @@ def test_one_dof_takes_the_push_as_a_generalized_force_bit_for_bit():
         is None
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("ik", ["differential", "analytic"])
 def test_arm_tracks_the_installation_path_against_a_50_N_push(ik):
     task = ArmTaskConfig()

@@ -21,6 +21,7 @@ def _same(a, b):
     np.testing.assert_array_equal(a.q_table, b.q_table)
 
 
+@pytest.mark.slow
 def test_process_pool_and_dask_match_serial():
     from distributed import Client, LocalCluster
     scenarios = _scenarios()
@@ -42,6 +43,7 @@ def test_process_pool_and_dask_match_serial():
     assert serial[0].episodes[0]["oes"] != serial[1].episodes[0]["oes"]
 
 
+@pytest.mark.slow
 def test_any_executor_and_starting_q_table():
     scenarios = _scenarios()[:1]
     learned = run_sweep(scenarios, workers=1)[0]
@@ -56,6 +58,7 @@ def test_any_executor_and_starting_q_table():
     np.testing.assert_array_equal(evaluated.q_table, learned.q_table)
 
 
+@pytest.mark.slow
 def test_learning_log_is_what_a_logged_rerun_sees():
     """The learning log a run returns through a process pool is the
     features log and alpha_1 series that bench.run reads after each

@@ -101,6 +101,7 @@ def test_frozen_it_plays_the_lowest_mean_and_learns_nothing():
     np.testing.assert_array_equal(learned, table)
 
 
+@pytest.mark.slow
 def test_on_the_one_dof_loop_it_tries_every_role_then_settles():
     scenario = load_scenario(task="one_dof", overrides=[
         "allocator.kind=zone_bandit", "zone_bandit.tries=1",

@@ -123,6 +123,7 @@ def test_amended_rows_decide_on_the_amended_runs():
                    if spec.scenario.learning.mode == "fixed")
 
 
+@pytest.mark.slow
 def test_a_reduced_reproduction_prints_the_amended_rows():
     # The tiny preset's crisp part alone (no fuzzy learner, oracle or
     # sensitivity), on one worker.

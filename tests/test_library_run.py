@@ -6,9 +6,12 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 README = Path(__file__).parents[1] / "README.md"
 
 
+@pytest.mark.slow
 def test_the_readme_run_example_writes_what_the_command_writes(
         tmp_path, monkeypatch, capsys):
     text = README.read_text().split("`roledrake.run` is the same", 1)[1]

@@ -15,7 +15,7 @@ from roledrake.systems.human import (MIN_JERK_PEAK_ACCELERATION,
                                      comfortable_pace, felt_admittance,
                                      minimum_jerk, resolve_variant)
 from roledrake.task import TaskGeometry
-from roledrake.testing.reference_systems import plain_comfortable_pace
+from roledrake.testing.reference_human import plain_comfortable_pace
 
 
 def test_minimum_jerk_profile():

@@ -55,12 +55,20 @@ class RoleAllocationEnv(gymnasium.Env):
         overrides: ``FIELD=VALUE`` scenario overrides (as ``--set``).
         action_space: "continuous" (alpha_1) or "discrete" (an index into
             ``learning.actions``).
+        render_mode: None, or "rgb_array": :meth:`render` returns a
+            frame of the installation (:mod:`roledrake.gym_render`).
     """
 
-    metadata = {"render_modes": []}
+    # One frame per step of 10 ms (the default learning period).
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 100}
 
     def __init__(self, task: str = "one_dof", overrides: Sequence[str] = (),
-                 action_space: str = "continuous"):
+                 action_space: str = "continuous",
+                 render_mode: Optional[str] = None):
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ValueError(f"render_mode: must be None or 'rgb_array' "
+                             f"(got {render_mode!r})")
+        self.render_mode = render_mode
         if action_space not in ("continuous", "discrete"):
             raise ValueError(f"action_space: must be 'continuous' or "
                              f"'discrete' (got {action_space!r})")
@@ -170,6 +178,21 @@ class RoleAllocationEnv(gymnasium.Env):
         if status not in (None, STATUS_REACHED, STATUS_TIME_LIMIT):
             info["fault"] = status
         return self._observation(), reward, terminated, truncated, info
+
+    def render(self) -> Optional[np.ndarray]:
+        """With ``render_mode="rgb_array"``, the installation now as an
+        RGB frame (uint8, height x width x 3); None otherwise."""
+        if self.render_mode != "rgb_array":
+            return None
+        from roledrake.gym_render import render_frame
+        context = self.runner.simulator.get_context()
+        system = self.runner.system
+        state = system.diagram.GetOutputPort("panel_state").Eval(context)
+        force = system.diagram.GetOutputPort("f_h").Eval(context)
+        return render_frame(system.geometry, state[:system.geometry.dim],
+                            float(self._alpha.Eval(self._context)[0]),
+                            float(np.linalg.norm(force)),
+                            context.get_time())
 
     def episode_result(self):
         """The figures of the episode so far (OES, THF, TJerk, ...: the

@@ -165,3 +165,24 @@ def test_step_takes_every_action_in_its_space(space, action):
     assert env.action_space.contains(
         np.asarray(action, dtype=env.action_space.dtype))
     env.step(action)
+
+
+@pytest.mark.parametrize("task", ["one_dof", "arm"])
+def test_rgb_array_frames_show_the_installation(task):
+    env = gymnasium.make("roledrake/RoleAllocation-v0", task=task,
+                         render_mode="rgb_array")
+    env.reset(seed=0)
+    first = env.render()
+    for _ in range(50):
+        env.step(np.array([0.4], np.float32))
+    later = env.render()
+    assert first.dtype == np.uint8 and first.ndim == 3
+    assert first.shape[2] == 3 and first.shape == later.shape
+    assert (first != later).any()      # the panel moved, the clock ran
+    env.close()
+    plain = gymnasium.make("roledrake/RoleAllocation-v0", task=task)
+    plain.reset(seed=0)
+    assert plain.render() is None
+    plain.close()
+    with pytest.raises(ValueError, match="render_mode"):
+        RoleAllocationEnv(task=task, render_mode="human")

@@ -25,7 +25,7 @@ GUIDE = Path(__file__).parents[1] / "docs" / "guide" / "allocators.md"
 SHORT = ["task.time_limit=1.0", "visualization.record=false"]
 THRESHOLD = ["allocator.kind=threshold_allocator:make",
              "allocator.params.limit=15", "allocator.params.low=0.4",
-             "allocator.params.high=0.8", "allocator.params.period=0.01"]
+             "allocator.params.high=0.8"]
 # Broken allocators, one per way to break the contract.
 BROKEN = Path(__file__).parent / "data" / "allocators"
 
@@ -173,3 +173,30 @@ def test_a_user_allocator_goes_on_the_bench(user_path, tmp_path):
     assert len(mine) == 2              # two operators, one held-out seed
     board = (tmp_path / "bench" / "leaderboard.md").read_text()
     assert "| threshold_allocator:make |" in board
+
+
+@pytest.mark.parametrize("task, axes", [("one_dof", 1), ("arm", 3)])
+def test_a_factory_that_declares_them_gets_the_period_and_the_axes(
+        tmp_path, monkeypatch, task, axes):
+    (tmp_path / "declaring.py").write_text(
+        "from roledrake.systems.fixed_role import FixedRole\n"
+        "seen = []\n"
+        "def make(config, time_step, period, axes):\n"
+        "    seen.append((time_step, period, axes))\n"
+        "    return FixedRole([0.5] * axes)\n"
+        "def plain(config, time_step):\n"
+        "    return FixedRole(0.5)\n"
+        "def keywords(config, time_step, **more):\n"
+        "    seen.append(more)\n"
+        "    return FixedRole(0.5)\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    import declaring
+    declaring.seen.clear()   # imported once for both cases
+    from roledrake.systems.registry import make_allocator
+    for name in ("make", "plain", "keywords"):
+        scenario = load_scenario(task=task, overrides=[
+            f"allocator.kind=declaring:{name}", "learning.period=0.02"])
+        system = make_allocator(scenario)
+        assert system.GetOutputPort("alpha").size() in (1, axes)
+    assert declaring.seen == [(0.001, 0.02, axes),
+                              {"period": 0.02, "axes": axes}]

@@ -8,6 +8,7 @@ user's factory only needs to be importable there.
 from __future__ import annotations
 
 import importlib
+import inspect
 from typing import Callable, Dict
 
 from pydrake.systems.framework import System
@@ -122,6 +123,23 @@ def _import_factory(kind: str) -> Callable:
     return factory
 
 
+def _task_arguments(factory: Callable, scenario: Scenario) -> Dict:
+    """The keyword arguments a user's factory declares (by name, or with
+    ``**kwargs``) of ``period`` (s, the learning period) and ``axes`` (the
+    task's translational axes: 1 or 3), so that one allocator fits both
+    tasks; a factory of two arguments gets neither."""
+    offered = {"period": scenario.learning.period,
+               "axes": scenario.task.dim}
+    try:
+        parameters = inspect.signature(factory).parameters.values()
+    except (TypeError, ValueError):   # a builtin without a signature
+        return {}
+    if any(p.kind is p.VAR_KEYWORD for p in parameters):
+        return offered
+    names = {p.name for p in parameters}
+    return {name: value for name, value in offered.items() if name in names}
+
+
 def make_allocator(scenario: Scenario) -> System:
     """The allocator ``scenario`` names, checked against the contract of
     :mod:`roledrake.systems.contract` (before it is wired), inside the
@@ -140,7 +158,8 @@ def make_allocator(scenario: Scenario) -> System:
     else:
         factory = _import_factory(kind)
         try:
-            system = factory(scenario.allocator, scenario.time_step)
+            system = factory(scenario.allocator, scenario.time_step,
+                             **_task_arguments(factory, scenario))
         except _SIGNALS:
             raise
         except BaseException as error:

@@ -13,7 +13,7 @@ run on the exhaustive table (printed first, from the result file of
 ``roledrake oracle`` if one is kept, else searched now). Nothing is
 tuned: every setting is a fixed multiple of the default.
 
-Run: python scripts/room_sensitivity.py [--workers 2]
+Run: python scripts/room_sensitivity.py [--workers 2] [--set FIELD=VALUE]
 About 15 min on 2 idle cores when the nominal exhaustive search is kept.
 """
 
@@ -41,6 +41,10 @@ SETTINGS = (
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--set", dest="overrides", action="append",
+                        default=[], metavar="FIELD=VALUE",
+                        help="a scenario override for every search "
+                             "(e.g. task.settle_time=0)")
     args = parser.parse_args()
     started = time.perf_counter()
     exhaustive = ORACLE["one_dof"]
@@ -48,14 +52,15 @@ def main() -> None:
                                      search=OracleSearch.COORDINATE.value)
     rows = []
     with worker_pool(args.workers) as pool:
-        full = run_oracle("one_dof", exhaustive, pool)
+        full = run_oracle("one_dof", exhaustive, pool, args.overrides)
         found = coordinate_on_table(full)
         print(f"nominal: exhaustive optimum {schedule_text(full.oracle)}; "
               f"coordinate descent on its table finds "
               f"{schedule_text(found)}"
               f" ({'the same' if found == full.oracle else 'another'})")
         for label, extra in SETTINGS:
-            result = run_oracle("one_dof", coordinate, pool, extra)
+            result = run_oracle("one_dof", coordinate, pool,
+                                (*args.overrides, *extra))
             rows.append({
                 "operator": label,
                 "best fixed alpha_1": f"{result.best_fixed:g}",

@@ -6,7 +6,7 @@ the panel's position to each stage of the loop.
 
     python scripts/bench_validity.py [--tasks one_dof arm] [--fixed-episodes
         N] [--learning-episodes N] [--arm-fixed-episodes N]
-        [--arm-learning-episodes N] [--seed S]
+        [--arm-learning-episodes N] [--seed S] [--set FIELD=VALUE]
 """
 
 import argparse
@@ -15,7 +15,6 @@ import time
 from roledrake import bench
 from roledrake.readings import PREVIOUS_READINGS
 
-READINGS = (("before", PREVIOUS_READINGS), ("after", ()))
 
 
 def print_time_steps(rows) -> None:
@@ -78,6 +77,10 @@ def main() -> None:
     parser.add_argument("--arm-fixed-episodes", type=int, default=3)
     parser.add_argument("--arm-learning-episodes", type=int, default=3)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--set", dest="overrides", action="append",
+                        default=[], metavar="FIELD=VALUE",
+                        help="overrides of the 'after' reading (e.g. "
+                             "task.settle_time=0)")
     args = parser.parse_args()
     for task in args.tasks:
         print(f"\n## {task}, after: ticks from a 1 mm (1-DOF) or 1 mrad "
@@ -88,7 +91,8 @@ def main() -> None:
         fixed = args.arm_fixed_episodes if arm else args.fixed_episodes
         learning = (args.arm_learning_episodes if arm
                     else args.learning_episodes)
-        for label, readings in READINGS:
+        for label, readings in (("before", PREVIOUS_READINGS),
+                                ("after", tuple(args.overrides))):
             start = time.time()
             learned = {}
             print(f"\n## {task}, {label}: integral THF (N s) and TJerk "

@@ -6,8 +6,8 @@ Each entry below runs roledrake's own commands (or a script of scripts/):
 the run figures are copied from a fresh temporary folder into
 docs/images/, a bench writes its board and figures into its own folder
 (docs/bench_results*/), and a table is rewritten in its page between its
-markers by the command named. The quick entries (about 3 min on 2 cores) are the
-ones tests/test_figures.py regenerates and compares with the committed
+markers by the command named. The quick entries (about 3 min on 2 cores)
+are the ones tests/test_figures.py regenerates and compares with the committed
 figures; the rest run the bench (about 20 min), the learning curves, the
 reproduction (about 30 min) and Stable-Baselines3's PPO (only with the
 ``rl`` extra installed; skipped with a line otherwise).
@@ -69,8 +69,8 @@ def _copy(folder: Path, docs: Path, pairs: Sequence[Tuple[str, str]]):
 
 
 def _one_dof_run(tmp: Path, docs: Path, workers: int) -> None:
-    _call(*ROLEDRAKE, "run", "--task", "one_dof", "--no-record", "--quiet",
-          "--out", str(tmp))
+    _call(*ROLEDRAKE, "run", "--task", "one_dof", "--reference-episodes",
+          "2", "--no-record", "--quiet", "--out", str(tmp))
     _copy(tmp, docs, (("learning_curve.png", "learning_curve_one_dof.png"),
                         ("last_episode.png", "last_episode_one_dof.png")))
 
@@ -127,7 +127,8 @@ def _ppo(tmp: Path, docs: Path, workers: int) -> None:
 
 
 ENTRIES = (
-    Entry("one_dof_run", "roledrake run --task one_dof",
+    Entry("one_dof_run",
+          "roledrake run --task one_dof --reference-episodes 2",
           ("images/learning_curve_one_dof.png",
            "images/last_episode_one_dof.png"),
           _one_dof_run, quick=True),

@@ -2,6 +2,7 @@
 by Ctrl-C or SIGTERM keep their completed runs in a partial folder, and
 ``--resume`` continues from them to the uninterrupted run's files."""
 
+import collections
 import dataclasses
 import json
 import os
@@ -67,7 +68,11 @@ def _check_resumed(every, stopped, made):
     assert 0 < len(stopped) < len(every)
     assert set(stopped) | set(made) <= set(every)
     assert not set(stopped) & set(made)
-    assert len(made) == len(set(made)) > 0
+    # Two entries of a bench can be the same run (an oracle schedule of
+    # one role is that fixed role): the resume runs none more often than
+    # the whole command did.
+    assert made and not collections.Counter(made) - collections.Counter(
+        every)
 
 
 def _files(folder):

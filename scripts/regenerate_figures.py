@@ -75,13 +75,6 @@ def _one_dof_run(tmp: Path, docs: Path, workers: int) -> None:
                         ("last_episode.png", "last_episode_one_dof.png")))
 
 
-def _tiny_reproduction(tmp: Path, docs: Path, workers: int) -> None:
-    _call(*ROLEDRAKE, "reproduce", "--preset", "tiny", "--workers",
-          str(workers), "--out", str(tmp))
-    _copy(tmp, docs, ((f"{stem}.png", f"tiny_{stem}.png") for stem in (
-        "fig08_oes", "fig09_completion_time", "fig13_weights")))
-
-
 def _recording(tmp: Path, docs: Path, workers: int) -> None:
     _call(*ROLEDRAKE, "run", "--episodes", "1", "--quiet", "--out",
           str(tmp))
@@ -132,10 +125,6 @@ ENTRIES = (
           ("images/learning_curve_one_dof.png",
            "images/last_episode_one_dof.png"),
           _one_dof_run, quick=True),
-    Entry("tiny_reproduction", "roledrake reproduce --preset tiny",
-          ("images/tiny_fig08_oes.png",
-           "images/tiny_fig09_completion_time.png",
-           "images/tiny_fig13_weights.png"), _tiny_reproduction, quick=True),
     Entry("recording", "roledrake run --episodes 1, then "
           "scripts/screenshot_recording.py recording.html at 2.0 and 6.5 s",
           ("images/recording_2.0s.png", "images/recording_6.5s.png"),

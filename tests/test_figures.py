@@ -42,7 +42,7 @@ def test_every_docs_image_is_in_the_manifest_with_its_command():
 
 # The entries drawn by matplotlib from seeded runs: regenerated, they
 # match the committed pixels unless the code's figures changed.
-COMPARED = ("one_dof_run", "tiny_reproduction")
+COMPARED = ("one_dof_run",)
 
 
 @pytest.mark.slow

@@ -196,6 +196,9 @@ def regenerate(entries: Sequence[Entry], docs: Path, workers: int
 
 
 def write_manifest(docs: Path, manifest: Dict[str, Dict[str, str]]):
+    """Writes ``manifest``, without the figures that are gone."""
+    manifest = {name: made for name, made in manifest.items()
+                if (docs / name).is_file()}
     (docs / MANIFEST).parent.mkdir(parents=True, exist_ok=True)
     (docs / MANIFEST).write_text(json.dumps(manifest, indent=1,
                                             sort_keys=True) + "\n")

@@ -8,9 +8,8 @@ docs/images/, a bench writes its board and figures into its own folder
 (docs/bench_results*/), and a table is rewritten in its page between its
 markers by the command named. The quick entries (about 3 min on 2 cores)
 are the ones tests/test_figures.py regenerates and compares with the committed
-figures; the rest run the bench (about 20 min), the learning curves, the
-reproduction (about 30 min) and Stable-Baselines3's PPO (only with the
-``rl`` extra installed; skipped with a line otherwise).
+figures; the rest run the benches (the default one about 25 min on 2
+idle cores), the learning curves and the reproduction (over an hour).
 
 Run: python scripts/regenerate_figures.py [--quick] [--only NAME ...]
                                           [--docs DIR] [--workers N]
@@ -113,12 +112,6 @@ def _reproduction(tmp: Path, docs: Path, workers: int) -> None:
           str(REPRODUCTION_PAGE))
 
 
-def _ppo(tmp: Path, docs: Path, workers: int) -> None:
-    _call(sys.executable, "scripts/train_sb3.py", "--workers", str(workers),
-          "--out", str(tmp / "ppo"), "--figure",
-          str(docs / "images" / "rl_ppo_curve.png"))
-
-
 ENTRIES = (
     Entry("one_dof_run",
           "roledrake run --task one_dof --reference-episodes 2",
@@ -143,8 +136,6 @@ ENTRIES = (
           ("images/learning_curves.png",), _learning_curves),
     Entry("reproduction", "scripts/reproduce.py --update (the claims "
           "table of the reproduction page)", (), _reproduction),
-    Entry("ppo", "scripts/train_sb3.py (the rl extra)",
-          ("images/rl_ppo_curve.png",), _ppo, needs="stable_baselines3"),
 )
 
 

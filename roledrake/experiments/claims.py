@@ -290,18 +290,18 @@ def claim_5(study: Study, cells: Sequence[Cell], algorithm: str,
 
 
 def weight_sweep(study: Study) -> Dict[float, Dict[str, np.ndarray]]:
-    """Per w1: THF, TJerk (last-window means) and equal-weight OES per
-    seed."""
+    """Per w1: THF (N s) and TJerk (m/s^2), the time integrals
+    (last-window means), and equal-weight OES per seed."""
     plan = study.plan
     sweep = {}
     for w1 in plan.preset.w1_values:
         specs = [plan.learn(cell) for cell in plan.w1_cells(w1)]
         _, last, _ = windows(plan.preset.episodes)
         sweep[w1] = {
-            "thf": np.array([window_mean(episode_values(study[s], "thf"),
-                                         last) for s in specs]),
+            "thf": np.array([window_mean(episode_values(
+                study[s], "thf_integral"), last) for s in specs]),
             "tjerk": np.array([window_mean(episode_values(
-                study[s], "tjerk"), last) for s in specs]),
+                study[s], "tjerk_integral"), last) for s in specs]),
             "oes_equal": np.array([equal_weight_oes(study[s], s.scenario,
                                                     last) for s in specs])}
     return sweep
@@ -324,8 +324,9 @@ def claim_6(study: Study) -> Tuple[str, str, dict]:
             sign_test(paired_difference(v["oes_equal"],
                                         sweep[0.5]["oes_equal"]))
             for w, v in sweep.items() if w != 0.5)
-    measured = (f"THF slope {thf_slope.text(3)} N per unit w1; TJerk slope "
-                f"{jerk_slope.text(3)}; equal-weight OES lowest at w1="
+    measured = (f"THF slope {thf_slope.text(3)} N s per unit w1; TJerk "
+                f"slope {jerk_slope.text(3)} m/s^2 per unit w1; "
+                f"equal-weight OES lowest at w1="
                 f"{best:g} (" + ", ".join(f"{w:g}: {m:.3g}"
                                           for w, m in means.items()) + ")")
     return measured, combined(parts), {"sweep": sweep}

@@ -180,8 +180,8 @@ def weights_figure(study: Study, out: Path) -> None:
     panels = []
     seeds = len(study.plan.preset.w1_seeds)
     for key, name, ylabel in (
-            ("thf", "Total human force", "THF (N, summed per 1 ms tick)"),
-            ("tjerk", "Total jerk", "TJerk (m/s$^3$, summed per tick)"),
+            ("thf", "Total human force", "THF (N s)"),
+            ("tjerk", "Total jerk", "TJerk (m/s$^2$)"),
             ("oes_equal", "OES, equal weights", "OES with w1 = w2 = 0.5")):
         estimates = [bootstrap_ci(sweep[w][key]) for w in w1]
         band = tuple(np.array([getattr(e, f) for e in estimates])

@@ -3,8 +3,9 @@
 An episode is one installation from the start pose to the target, ending
 at the target when the panel reference point has stayed within tolerance
 of it for ``task.settle_time`` (it has settled) or ``task.max_dwell``
-after it first arrived there, else at the time limit. The diagram is built once; between episodes the context is reset
-and the allocator's learned state (the Q-table of the tabular allocators;
+after it first arrived there, else at the time limit. The diagram is
+built once; between episodes the context is reset and the allocator's
+learned state (the Q-table of the tabular allocators;
 :mod:`roledrake.systems.contract`) carried over (rebuilding would leak memory
 in drake 1.51 and cost time).
 
@@ -434,8 +435,8 @@ class EpisodeRunner:
             episode=self._episode, thf=float(totals["thf"]),
             tjerk=float(totals["tjerk"]), oes=float(totals["oes"]),
             # The tick after the one the panel arrived on.
-            completion_time=(totals["arrival_time"] + self._time_step
-                             if reached else math.nan),
+            completion_time=(float(totals["arrival_time"])
+                             + self._time_step if reached else math.nan),
             reached=reached, violations=int(totals["violations"]),
             mean_alpha=(float(np.mean(series["alpha"])) if samples
                         else math.nan),

@@ -178,12 +178,19 @@ def regenerate(entries: Sequence[Entry], docs: Path, workers: int
                            if path.stat().st_mtime_ns != before.get(path))
             if not found:
                 raise SystemExit(f"{entry.name}: {pattern} was not made")
-            for figure in found:
-                manifest[figure.relative_to(docs).as_posix()] = {
-                    "command": entry.command, "made_at": made}
+            _list(manifest, docs, found, entry, made)
         print(f"  {time.perf_counter() - started:.0f} s", flush=True)
         write_manifest(docs, manifest)
     return skipped
+
+
+def _list(manifest: Dict[str, Dict[str, str]], docs: Path,
+          figures: Sequence[Path], entry: Entry, made: str) -> None:
+    """Lists ``figures`` (files in ``docs``) in ``manifest`` as made by
+    ``entry`` at commit ``made``."""
+    for figure in figures:
+        manifest[figure.relative_to(docs).as_posix()] = {
+            "command": entry.command, "made_at": made}
 
 
 def write_manifest(docs: Path, manifest: Dict[str, Dict[str, str]]):
@@ -211,10 +218,8 @@ def main() -> int:
         entry = next(e for e in ENTRIES if e.name == args.record)
         manifest = read_manifest(args.docs)
         for pattern in entry.figures:
-            for figure in sorted(args.docs.glob(pattern)):
-                manifest[figure.relative_to(args.docs).as_posix()] = {
-                    "command": entry.command,
-                    "made_at": args.made_at or commit()}
+            _list(manifest, args.docs, sorted(args.docs.glob(pattern)),
+                  entry, args.made_at or commit())
         write_manifest(args.docs, manifest)
         return 0
     entries = [entry for entry in ENTRIES

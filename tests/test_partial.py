@@ -90,17 +90,29 @@ def _files(folder):
     return found
 
 
+def _whole(tmp_path, monkeypatch, capsys, command, made):
+    """Runs ``command`` (a function of its output folder, returning its
+    exit status) uninterrupted into tmp_path/whole, with a cache of its
+    own; the identities of the runs it kept and its files, which hold
+    ``made``."""
+    monkeypatch.setenv("ROLEDRAKE_CACHE", str(tmp_path / "cache-whole"))
+    every = _count_puts(monkeypatch)
+    assert command(tmp_path / "whole") == 0
+    monkeypatch.undo()
+    whole = _files(tmp_path / "whole")
+    assert made <= set(whole)
+    capsys.readouterr()
+    return every, whole
+
+
 @pytest.mark.slow
 def test_an_interrupted_bench_resumes_to_the_uninterrupted_files(
         tmp_path, monkeypatch, capsys):
     bench = ["bench", "--preset", "tiny", "--workers", "2"]
-    monkeypatch.setenv("ROLEDRAKE_CACHE", str(tmp_path / "cache-whole"))
-    every = _count_puts(monkeypatch)
-    assert main([*bench, "--out", str(tmp_path / "whole")]) == 0
-    monkeypatch.undo()
-    whole = _files(tmp_path / "whole")
-    assert {"runs.csv", "leaderboard.csv", "bench_oes.png"} <= set(whole)
-    capsys.readouterr()
+    every, whole = _whole(
+        tmp_path, monkeypatch, capsys,
+        lambda folder: main([*bench, "--out", str(folder)]),
+        {"runs.csv", "leaderboard.csv", "bench_oes.png"})
 
     # A cache of its own, so that the oracle's search runs (and is
     # interrupted) too.
@@ -170,14 +182,11 @@ REDUCED = dataclasses.replace(
     ids=["reduced", "tiny"])
 def test_an_interrupted_reproduction_resumes_to_the_uninterrupted_files(
         tmp_path, monkeypatch, capsys, preset):
-    monkeypatch.setenv("ROLEDRAKE_CACHE", str(tmp_path / "cache-whole"))
     command = f"roledrake reproduce --preset {preset.name}"
-    every = _count_puts(monkeypatch)
-    assert reproduce(preset, 2, tmp_path / "whole", command) == 0
-    monkeypatch.undo()
-    whole = _files(tmp_path / "whole")
-    assert {"runs.csv", "claims.md", "fig08_oes.png"} <= set(whole)
-    capsys.readouterr()
+    every, whole = _whole(
+        tmp_path, monkeypatch, capsys,
+        lambda folder: reproduce(preset, 2, folder, command),
+        {"runs.csv", "claims.md", "fig08_oes.png"})
 
     monkeypatch.setenv("ROLEDRAKE_CACHE", str(tmp_path / "cache"))
     out = tmp_path / "stopped"

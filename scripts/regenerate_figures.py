@@ -9,7 +9,7 @@ docs/images/, a bench writes its board and figures into its own folder
 markers by the command named. The quick entries (about 3 min on 2 cores)
 are the ones tests/test_figures.py regenerates and compares with the committed
 figures; the rest run the benches (the default one about 25 min on 2
-idle cores), the learning curves and the reproduction (over an hour).
+idle cores), the learning curves and the reproduction (about 40 min).
 
 Run: python scripts/regenerate_figures.py [--quick] [--only NAME ...]
                                           [--docs DIR] [--workers N]

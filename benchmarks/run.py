@@ -20,7 +20,7 @@
   (``run_scenario``: build, 30 episodes), and ticks per second of a sweep
   (``run_sweep``) with 1 and 2 worker processes;
 * memory growth (RSS) over 1,000 consecutive arm episodes in one process
-  (``roledrake.soak.soak``), each cut at ``soak_time_limit`` so that the
+  (``benchmarks/soak.py``), each cut at ``soak_time_limit`` so that the
   measurement covers 1,000 context resets, log clears and Q-table
   carry-overs plus the ticks, in minutes rather than an hour;
 * single systems outside a diagram (``benchmarks/micro.py``);
@@ -68,13 +68,13 @@ from pydrake.trajectories import PiecewisePolynomial
 
 from roledrake.config import Scenario, dump_scenario, load_scenario
 from roledrake.diagram import LOG_PERIOD
-from roledrake.io import atomic_write_text, write_csv
-from roledrake.progress import Progress
+from roledrake.output.io import atomic_write_text, write_csv
+from roledrake.output.progress import Progress
 from roledrake.runner import EpisodeRunner
-from roledrake.soak import soak
+from soak import soak
 from roledrake.sweep import run_scenario, run_sweep
 from roledrake.testing import REFERENCE_SYSTEMS
-from roledrake.visualization import start_meshcat
+from roledrake.output.visualization import start_meshcat
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import micro  # noqa: E402

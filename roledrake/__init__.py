@@ -19,7 +19,7 @@ __all__ = [
     "run",
 ]
 # The module of each name that is not in roledrake.config.
-_MODULE = {"run": "roledrake.runs", "RunOutcome": "roledrake.runs"}
+_MODULE = {"run": "roledrake.app.run", "RunOutcome": "roledrake.app.run"}
 
 
 def __getattr__(name: str):

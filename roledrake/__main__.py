@@ -2,6 +2,6 @@
 
 import sys
 
-from roledrake.program import entry_point
+from roledrake.app.program import entry_point
 
 sys.exit(entry_point())

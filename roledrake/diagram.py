@@ -39,7 +39,7 @@ from roledrake.systems.operator_noise import PhysiologicalForce
 from roledrake.systems.registry import make_allocator
 from roledrake.systems.sensing import ForceSensing, is_ideal
 from roledrake.task import TaskGeometry
-from roledrake.visualization import RunVisualizer, add_visualization
+from roledrake.output.visualization import RunVisualizer, add_visualization
 
 # Period (s) of the time series kept for plots and results.
 LOG_PERIOD = 0.01
@@ -335,7 +335,7 @@ def make_diagram(scenario: Scenario, meshcat: Optional[Meshcat] = None,
     Args:
         scenario: a validated scenario (:func:`roledrake.load_scenario`).
         meshcat: if given, the scene, the human force and alpha_1 are drawn
-            there (see :mod:`roledrake.visualization`).
+            there (see :mod:`roledrake.output.visualization`).
         systems: the classes of the 1 kHz systems (default: the optimised
             ones of :class:`DiagramSystems`).
         live: a person's input in place of the operator's plan

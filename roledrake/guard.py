@@ -4,9 +4,9 @@
 exceptions, so that an interrupted or terminated run unwinds like a failed
 one (a
 checkpoint being written keeps its previous version, see
-:mod:`roledrake.io`), and turns whatever it raises into one line.
+:mod:`roledrake.output.io`), and turns whatever it raises into one line.
 :func:`held_signals` holds signals back while the command line is
-imported (:mod:`roledrake.program`). This module imports nothing of
+imported (:mod:`roledrake.app.program`). This module imports nothing of
 roledrake's.
 """
 
@@ -20,7 +20,7 @@ from typing import Callable
 EXIT_FAILURE = 2
 _LINE = 300  # characters of a message shown at most
 # What an interrupted command leaves, true of every command: results are
-# replaced only by a complete set (roledrake.io.ResultSet), so the
+# replaced only by a complete set (roledrake.output.io.ResultSet), so the
 # output folder holds the previous set, whole. (The commands that keep
 # their completed work catch the interrupt themselves: `roledrake run`
 # writes its completed episodes, marked partial; `bench`, `reproduce` and

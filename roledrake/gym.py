@@ -39,7 +39,7 @@ import numpy as np
 from gymnasium import spaces
 
 from roledrake.config import MIN_HUMAN_ROLE, load_scenario
-from roledrake.results import column
+from roledrake.output.results import column
 from roledrake.runner import STATUS_REACHED, STATUS_TIME_LIMIT, EpisodeRunner
 from roledrake.systems.metrics import TOTAL_NAMES
 
@@ -56,7 +56,7 @@ class RoleAllocationEnv(gymnasium.Env):
         action_space: "continuous" (alpha_1) or "discrete" (an index into
             ``learning.actions``).
         render_mode: None, or "rgb_array": :meth:`render` returns a
-            frame of the installation (:mod:`roledrake.gym_render`).
+            frame of the installation (:mod:`roledrake.output.gym_render`).
     """
 
     # One frame per step of 10 ms (the default learning period).
@@ -184,7 +184,7 @@ class RoleAllocationEnv(gymnasium.Env):
         RGB frame (uint8, height x width x 3); None otherwise."""
         if self.render_mode != "rgb_array":
             return None
-        from roledrake.gym_render import render_frame
+        from roledrake.output.gym_render import render_frame
         context = self.runner.simulator.get_context()
         system = self.runner.system
         state = system.diagram.GetOutputPort("panel_state").Eval(context)
@@ -196,7 +196,7 @@ class RoleAllocationEnv(gymnasium.Env):
 
     def episode_result(self):
         """The figures of the episode so far (OES, THF, TJerk, ...: the
-        :class:`~roledrake.results.EpisodeResult` the runner gives), for
+        :class:`~roledrake.output.results.EpisodeResult` the runner gives), for
         scoring a policy with the bench's metrics."""
         return self.runner.finish_episode()
 

@@ -10,7 +10,7 @@ so a kept result can stand only for the very call that made it. Each
 result is written, as it arrives, to ``<identity>.npz`` in the folder
 (``allow_pickle=False``; floats as JSON, which reads them back bit for
 bit; arrays with their dtype and shape), and listed in the folder's
-``manifest.json`` (:mod:`roledrake.io`'s format), which also marks the
+``manifest.json`` (:mod:`roledrake.output.io`'s format), which also marks the
 folder partial and holds the command and its settings. A resumed command
 makes the same calls: a kept one returns its stored result at once, so
 the resumed output is the uninterrupted one's, bit for bit.
@@ -33,11 +33,12 @@ from typing import Callable, Dict, List, Optional, Sequence
 import numpy as np
 
 from roledrake.guard import EXIT_FAILURE, Terminated, interruption
-from roledrake.io import (MANIFEST, MANIFEST_FORMAT, ResultFileError,
-                          atomic_write_bytes, atomic_write_text,
-                          check_listed, file_digest, read_manifest,
-                          signals_deferred)
+from roledrake.output.io import (MANIFEST, MANIFEST_FORMAT, ResultFileError,
+                                 atomic_write_bytes, atomic_write_text,
+                                 check_listed, file_digest, read_manifest,
+                                 signals_deferred)
 from roledrake.sweep import pool_size
+from roledrake.output.provenance import code_fingerprint
 
 # The partial folder inside a bench's or a reproduction's output folder.
 PARTIAL = "partial"
@@ -136,9 +137,6 @@ def decode_unit(data: bytes):
 
 
 def _code() -> str:
-    # Imported here: roledrake.experiments is slow to import, and evaluate
-    # needs only this of it.
-    from roledrake.experiments.oracle_cache import code_fingerprint
     return code_fingerprint()[:16]
 
 

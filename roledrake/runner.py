@@ -47,7 +47,7 @@ from roledrake.config import ConfigError, Scenario, allocator_kind
 from roledrake.diagram import (LOG_PERIOD, CooperationDiagram,
                                DiagramSystems, make_diagram)
 from roledrake.oscillation import oscillation_index
-from roledrake.results import EpisodeResult
+from roledrake.output.results import EpisodeResult
 from roledrake.systems.intent import LiveInput
 from roledrake.systems.contract import LearningAllocator, role_problem
 from roledrake.systems.metrics import REACHED, TICKS, TOTAL_NAMES

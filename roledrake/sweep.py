@@ -18,7 +18,7 @@ from typing import Callable, Dict, Iterator, List, Optional, Sequence, Tuple
 import numpy as np
 
 from roledrake.config import Scenario, dump_scenario, load_scenario_text
-from roledrake.results import EpisodeResult, RunResult
+from roledrake.output.results import EpisodeResult, RunResult
 from roledrake.runner import EpisodeRunner
 
 

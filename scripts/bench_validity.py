@@ -12,26 +12,26 @@ the panel's position to each stage of the loop.
 import argparse
 import time
 
-from roledrake import bench
-from roledrake.readings import PREVIOUS_READINGS
+from roledrake.experiments import validity
+from roledrake.experiments.readings import PREVIOUS_READINGS
 
 
 
 def print_time_steps(rows) -> None:
     header = "".join(f" | {name} {1000 * h:g} ms" for name in ("THF", "TJerk")
-                     for h in bench.TIME_STEPS)
+                     for h in validity.TIME_STEPS)
     print(f"| policy{header} | THF spread | TJerk spread |")
-    print("|---" * (2 + 2 * len(bench.TIME_STEPS) + 1) + "|")
+    print("|---" * (2 + 2 * len(validity.TIME_STEPS) + 1) + "|")
     for row in rows:
-        cells = "".join(f" | {row.thf[h]:.4g}" for h in bench.TIME_STEPS)
-        cells += "".join(f" | {row.tjerk[h]:.4g}" for h in bench.TIME_STEPS)
+        cells = "".join(f" | {row.thf[h]:.4g}" for h in validity.TIME_STEPS)
+        cells += "".join(f" | {row.tjerk[h]:.4g}" for h in validity.TIME_STEPS)
         print(f"| {row.policy}{cells} | {row.spread('thf'):.1f} % | "
               f"{row.spread('tjerk'):.1f} % |")
 
 
 def print_loop_lag(task: str) -> None:
-    lags = {h: bench.loop_lag(task, h) for h in bench.TIME_STEPS}
-    stages = list(lags[bench.TIME_STEPS[0]])
+    lags = {h: validity.loop_lag(task, h) for h in validity.TIME_STEPS}
+    stages = list(lags[validity.TIME_STEPS[0]])
     print("| h | " + " | ".join(stages) + " |")
     print("|---" * (len(stages) + 1) + "|")
     for h, row in lags.items():
@@ -97,18 +97,18 @@ def main() -> None:
             learned = {}
             print(f"\n## {task}, {label}: integral THF (N s) and TJerk "
                   f"(m/s^2), mean over {fixed} episode(s) per fixed role")
-            print_time_steps(bench.time_step_table(
+            print_time_steps(validity.time_step_table(
                 task, readings, fixed, learning, args.seed, keep=learned))
             print(f"\n## {task}, {label}: TJerk (m/s^2), fixed role 0.4, "
                   f"{fixed} episode(s), force noise on / off")
-            print_noise(bench.noise_table(task, readings, fixed,
+            print_noise(validity.noise_table(task, readings, fixed,
                                           seed=args.seed),
-                        bench.scenario_for(task, readings))
+                        validity.scenario_for(task, readings))
             print(f"\n## {task}, {label}: visitation, learning run of "
                   f"{learning} episode(s) at h = 1 ms")
-            print_visitation(bench.visitation(
+            print_visitation(validity.visitation(
                 learned[0.001],
-                bench.scenario_for(task, readings, seed=args.seed)))
+                validity.scenario_for(task, readings, seed=args.seed)))
             print(f"\n({time.time() - start:.0f} s)")
 
 

@@ -14,7 +14,7 @@ import time
 from typing import Dict, List, Tuple
 
 from roledrake.config import load_scenario
-from roledrake.results import learning_summary
+from roledrake.output.results import learning_summary
 from roledrake.runner import EpisodeRunner
 from roledrake.sweep import worker_pool
 

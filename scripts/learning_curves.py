@@ -32,8 +32,8 @@ from roledrake.experiments.bench import (BENCH_PRESETS, Job,  # noqa: E402
                                          common_overrides, run_jobs,
                                          training_links)
 from roledrake.experiments.report import markdown_table  # noqa: E402
-from roledrake.io import atomic_write_bytes  # noqa: E402
-from roledrake.stats import bootstrap_ci, ratio_ci  # noqa: E402
+from roledrake.output.io import atomic_write_bytes  # noqa: E402
+from roledrake.experiments.stats import bootstrap_ci, ratio_ci  # noqa: E402
 from roledrake.sweep import worker_pool  # noqa: E402
 
 LEARNERS = ("zone_bandit", "q_learning", "fuzzy_q", "role_learner")

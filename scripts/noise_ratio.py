@@ -3,7 +3,7 @@
 by direction and sweeps the suspects (docs/report.md, issue 10).
 
 For each task, role and setting it runs installations with every force
-noise on and off (``roledrake.bench.NOISE_OFF``) and prints:
+noise on and off (``roledrake.experiments.validity.NOISE_OFF``) and prints:
 
 * TJerk (integral, m/s^2) as the metric counts it, on / off and the ratio;
 * the same from the 100 Hz jerk log split into the component along the
@@ -22,7 +22,7 @@ import time
 
 import numpy as np
 
-from roledrake import bench
+from roledrake.experiments import validity
 from roledrake.runner import LOG_PERIOD
 
 # Settings swept beside the defaults: the arm's other IK (closed form, no
@@ -30,7 +30,7 @@ from roledrake.runner import LOG_PERIOD
 SETTINGS = {
     "defaults": (),
     "analytic IK": ("task.ik=analytic",),
-    "filter off": bench.FILTER_OFF,
+    "filter off": validity.FILTER_OFF,
 }
 
 
@@ -51,8 +51,8 @@ def split_jerk(series) -> dict:
 
 def figures(task: str, extra, role: float, episodes: int) -> dict:
     """Mean figures of ``episodes`` installations at a fixed role."""
-    results = bench.run(bench.scenario_for(task, [], [
-        *extra, *bench.fixed(role)]), episodes)
+    results = validity.run(validity.scenario_for(task, [], [
+        *extra, *validity.fixed(role)]), episodes)
     parts = [split_jerk(r.series) for r in results]
     return {"tjerk": float(np.mean([r.tjerk_integral for r in results])),
             "oscillation": float(np.mean([r.oscillation_index
@@ -82,7 +82,7 @@ def main() -> int:
             for role in args.roles:
                 started = time.perf_counter()
                 on = figures(task, extra, role, args.episodes)
-                off = figures(task, [*extra, *bench.NOISE_OFF], role,
+                off = figures(task, [*extra, *validity.NOISE_OFF], role,
                               args.episodes)
                 print(f"| {task} | {label} | {role:g} | {on['tjerk']:.4g} "
                       f"| {off['tjerk']:.4g} | "

@@ -11,7 +11,7 @@ and with it off, and where the interval lies against the 3x line.
 import argparse
 import time
 
-from roledrake import bench
+from roledrake.experiments import validity
 from roledrake.experiments.claims import sign_test
 
 LINE = 3.0  # issue 10: noise on at most 3x noise off
@@ -31,8 +31,8 @@ def main() -> None:
     print("| filter | mean TJerk noise on | mean TJerk noise off | "
           f"on / off [95 % CI] | at most {LINE:g}x |")
     print("|---|---|---|---|---|")
-    for label, extra in (("default", ()), ("filter off", bench.FILTER_OFF)):
-        share = bench.noise_share(args.task, (), args.episodes, extra,
+    for label, extra in (("default", ()), ("filter off", validity.FILTER_OFF)):
+        share = validity.noise_share(args.task, (), args.episodes, extra,
                                   args.role, args.seed)
         on, off = (sum(v) / len(v) for v in (share.on, share.off))
         print(f"| {label} | {on:.4g} | {off:.4g} | {share.ratio.text()} | "

@@ -28,9 +28,9 @@ import time
 import numpy as np
 
 from roledrake.config import load_scenario
-from roledrake.results import episodes_csv
+from roledrake.output.results import episodes_csv
 from roledrake.runner import EpisodeRunner
-from roledrake.stats import bootstrap_ci
+from roledrake.experiments.stats import bootstrap_ci
 
 SETTINGS = {
     "step": ("admittance.role_transition=step",),

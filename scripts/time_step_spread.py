@@ -11,7 +11,7 @@ continuous model, by role, phase stiffness and added lag.
 
 import argparse
 
-from roledrake import bench
+from roledrake.experiments import validity
 from roledrake.systems.human import resolve_variant
 
 LAGS = (0.0, 0.0015, 0.003, 0.006, 0.01)  # s
@@ -22,12 +22,12 @@ def print_growth(scenario) -> None:
     print("| alpha_1 | arm stiffness | "
           + " | ".join(f"lag {1000 * lag:g} ms" for lag in LAGS) + " |")
     print("|---" * (2 + len(LAGS)) + "|")
-    for role in bench.FIXED_ROLES:
+    for role in validity.FIXED_ROLES:
         for phase, stiffness in (("transport", operator.stiffness_transport),
                                  ("precision", operator.stiffness_precision)):
             cells = []
             for lag in LAGS:
-                rate, frequency = bench.coupled_growth_rate(
+                rate, frequency = validity.coupled_growth_rate(
                     scenario, role, stiffness, lag)
                 cells.append(f"{rate:+.2f} /s at {frequency:.2f} Hz")
             print(f"| {role} | {stiffness:g} N/m ({phase}) | "
@@ -43,17 +43,17 @@ def main() -> None:
     parser.add_argument("--learning-episodes", type=int, default=2)
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
-    scenario = bench.scenario_for(args.task, (), seed=args.seed)
+    scenario = validity.scenario_for(args.task, (), seed=args.seed)
     print(f"## Growth rate of the loop's slowest pole ({args.task} "
           f"defaults; positive: unstable)\n")
     print_growth(scenario)
-    spread = bench.paired_spread(args.task, args.role, args.episodes,
+    spread = validity.paired_spread(args.task, args.role, args.episodes,
                                  args.seed)
     print(f"\n## {args.task}, fixed alpha_1 {args.role}: {args.episodes} "
           f"episodes per time step, seed {args.seed}\n")
     print_spread(spread)
     if args.learning_runs:
-        spread = bench.paired_learning_spread(
+        spread = validity.paired_learning_spread(
             args.task, args.learning_runs, args.learning_episodes, args.seed)
         print(f"\n## {args.task}, learning runs (defaults): "
               f"{args.learning_runs} runs of {args.learning_episodes} "
@@ -63,12 +63,12 @@ def main() -> None:
         print_spread(spread)
 
 
-def print_spread(spread: bench.PairedSpread) -> None:
+def print_spread(spread: validity.PairedSpread) -> None:
     print("| metric | h | mean [95 % CI] | paired ratio to 1 ms - 1 "
           "[95 % CI] | per episode or run |")
     print("|---|---|---|---|---|")
     for name, unit in (("thf", "N s"), ("tjerk", "m/s^2")):
-        for h in bench.TIME_STEPS:
+        for h in validity.TIME_STEPS:
             ratio = ("" if h == 0.001 else
                      f"{100 * spread.ratio(name, h).mean:+.1f} % "
                      f"[{100 * spread.ratio(name, h).low:+.1f}, "

@@ -33,8 +33,8 @@ from roledrake.experiments.bench import (BENCH_PRESETS, BenchRun,
 from roledrake.experiments.leaderboard import (leaderboard, leaderboard_csv,
                                                leaderboard_markdown, runs_csv)
 from roledrake.gym import RoleAllocationEnv
-from roledrake.io import atomic_write_text
-from roledrake.plots import plt
+from roledrake.output.io import atomic_write_text
+from roledrake.output.plots import plt
 
 # The bench presets' operators and held-out seeds, one installation per
 # unit (the machine is shared; docs/guide/rl.md); "tiny" is a smoke run.

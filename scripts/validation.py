@@ -6,15 +6,15 @@
 
 import argparse
 
-from roledrake import validation
+from roledrake.experiments import findings
 
 ROWS = {
-    "i": validation.row_variable_damping,
-    "i-paced": lambda: validation.row_variable_damping(
+    "i": findings.row_variable_damping,
+    "i-paced": lambda: findings.row_variable_damping(
         ["operator.pace_adaptation=true"]),
-    "ii": validation.row_oscillation_onset,
-    "iii": validation.row_minimum_jerk,
-    "iv": validation.row_force_direction,
+    "ii": findings.row_oscillation_onset,
+    "iii": findings.row_minimum_jerk,
+    "iv": findings.row_force_direction,
 }
 
 
@@ -24,8 +24,8 @@ def main() -> None:
                         help="run one row only")
     args = parser.parse_args()
     rows = ([ROWS[args.row]()] if args.row
-            else validation.validation_table())
-    print(validation.markdown(rows))
+            else findings.validation_table())
+    print(findings.markdown(rows))
     for row in rows:
         print(f"\n{row.finding}:\n  {row.numbers}")
 

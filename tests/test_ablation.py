@@ -9,7 +9,7 @@ from roledrake.experiments.ablation import (BEGIN, END, ROWS,
                                             unit_oes)
 from roledrake.experiments.bench import (BENCH_PRESETS, PAPER_ABLATION,
                                          entries)
-from roledrake.stats import ratio_ci
+from roledrake.experiments.stats import ratio_ci
 
 
 def test_the_ablation_rows_are_cumulative_learners_on_the_board():

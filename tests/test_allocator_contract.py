@@ -14,9 +14,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from roledrake.checkpoint import decode, encode, run_state
+from roledrake.app.checkpoint import decode, encode, run_state
 from roledrake.config import ConfigError, load_scenario
-from roledrake.results import EpisodeResult, load
+from roledrake.output.results import EpisodeResult, load
 from roledrake.runner import EpisodeRunner
 from roledrake.sweep import run_sweep
 from roledrake.systems.contract import LOOP_SIGNALS, LearningAllocator
@@ -63,7 +63,7 @@ def test_a_user_allocator_runs_through_the_command_and_a_sweep(
         user_path, tmp_path):
     out = tmp_path / "run"
     subprocess.run(
-        [sys.executable, "-m", "roledrake.cli", "run", "--task", "one_dof",
+        [sys.executable, "-m", "roledrake.app.cli", "run", "--task", "one_dof",
          "--episodes", "2", "--seed", "3", "--quiet", "--out", str(out),
          *(arg for item in SHORT + THRESHOLD for arg in ("--set", item))],
         check=True, capture_output=True, cwd=tmp_path)
@@ -116,7 +116,7 @@ def test_an_alpha_leaving_the_range_stops_the_episode(user_path):
 def test_the_command_names_the_field_of_a_broken_allocator(user_path,
                                                            tmp_path):
     done = subprocess.run(
-        [sys.executable, "-m", "roledrake.cli", "run", "--task", "one_dof",
+        [sys.executable, "-m", "roledrake.app.cli", "run", "--task", "one_dof",
          "--quiet", "--out", str(tmp_path / "run"), "--set",
          "allocator.kind=broken_allocators:unknown_input"],
         capture_output=True, text=True, cwd=tmp_path)
@@ -164,7 +164,7 @@ def test_an_allocator_without_learned_state_checkpoints_and_resumes():
 def test_a_user_allocator_goes_on_the_bench(user_path, tmp_path):
     params = [arg for item in THRESHOLD[1:] for arg in ("--set", item)]
     subprocess.run(
-        [sys.executable, "-m", "roledrake.cli", "bench", "--preset", "tiny",
+        [sys.executable, "-m", "roledrake", "bench", "--preset", "tiny",
          "--allocator", "threshold_allocator:make", *params, "--out",
          str(tmp_path / "bench")], check=True, capture_output=True,
         cwd=tmp_path)

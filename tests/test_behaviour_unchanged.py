@@ -1,6 +1,7 @@
 """The previous readings still come out bit for bit: for seed 0 the
 ``episodes.csv`` of a 3-episode 1-DOF run and a 2-episode arm run, with
-every previous reading selected (``roledrake.readings.PREVIOUS_READINGS``:
+every previous reading selected
+(``roledrake.experiments.readings.PREVIOUS_READINGS``:
 the true force unfiltered, sum-form metrics, distance from the start and
 the old fuzzy ranges; white operator noise per tick, no impedance
 adaptation, a fixed pace), match the files in ``tests/data/before_move/``
@@ -27,8 +28,8 @@ from pathlib import Path
 
 import pytest
 
-from roledrake.readings import PREVIOUS_READINGS
-from roledrake.results import EPISODE_COLUMNS, column
+from roledrake.experiments.readings import PREVIOUS_READINGS
+from roledrake.output.results import EPISODE_COLUMNS, column
 
 BEFORE = Path(__file__).parent / "data" / "before_move"
 
@@ -66,7 +67,7 @@ def test_previous_readings_write_the_old_episodes_csv(
         tmp_path, task, episodes, before):
     overrides = [arg for item in PREVIOUS_READINGS for arg in ("--set", item)]
     subprocess.run(
-        [sys.executable, "-m", "roledrake.cli", "run", "--task", task,
+        [sys.executable, "-m", "roledrake.app.cli", "run", "--task", task,
          "--episodes", str(episodes), "--seed", "0", "--no-record",
          "--quiet", "--out", str(tmp_path), *overrides],
         check=True, capture_output=True)

@@ -21,8 +21,9 @@ from roledrake.experiments.leaderboard import (headline, leaderboard,
                                                leaderboard_markdown,
                                                runs_csv)
 from roledrake.experiments.presets import OracleSearch, OracleSize
-from roledrake.population import PARAMETERS, Operator, draw_values, population
-from roledrake.stats import holm
+from roledrake.experiments.population import (PARAMETERS, Operator,
+                                              draw_values, population)
+from roledrake.experiments.stats import holm
 
 
 def _run(allocator, operator, *oes, stratum="nominal"):

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from roledrake.cli import main
+from roledrake.app.cli import main
 
 BROKEN = Path(__file__).parent / "data" / "allocators"
 CASES = [

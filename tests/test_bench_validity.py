@@ -5,7 +5,7 @@ TJerk with it off."""
 
 import pytest
 
-from roledrake import bench
+from roledrake.experiments import validity
 
 # Every figure is a set of runs (minutes in all).
 pytestmark = pytest.mark.slow
@@ -25,7 +25,7 @@ CASES = [(policy, name) for policy in POLICIES for name in ("thf", "tjerk")]
 
 @pytest.fixture(scope="module")
 def default_rows():
-    return {row.policy: row for row in bench.time_step_table(
+    return {row.policy: row for row in validity.time_step_table(
         "one_dof", (), fixed_episodes=1, learning_episodes=5, extra=(),
         learning_seeds=(0, 1, 2))}
 
@@ -43,5 +43,5 @@ def test_integral_metrics_do_not_depend_on_the_time_step(
 # 1.86-3.37x). Over 10 the ratio of the means is 2.62x [2.28, 3.03], over
 # 40 2.35x [2.14, 2.58] (scripts/noise_share.py, docs/report.md).
 def test_force_noise_at_most_triples_tjerk_with_the_default_chain():
-    share = bench.noise_share("one_dof", (), episodes=10)
+    share = validity.noise_share("one_dof", (), episodes=10)
     assert share.ratio.mean <= 3.0, share.ratio

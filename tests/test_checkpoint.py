@@ -14,10 +14,10 @@ import time
 import numpy as np
 import pytest
 
-from roledrake.checkpoint import (CheckpointError, RunState, decode, encode,
-                                  load_checkpoint, q_table_shape,
-                                  save_checkpoint)
-from roledrake.config import dump_scenario, load_scenario
+from roledrake.app.checkpoint import (CheckpointError, RunState, decode,
+                                      encode, load_checkpoint,
+                                      save_checkpoint)
+from roledrake.config import dump_scenario, load_scenario, q_table_shape
 from roledrake.systems.fuzzy import FEATURE_NAMES
 
 
@@ -121,9 +121,9 @@ def test_wrong_version_and_wrong_shape_are_named(tmp_path):
 _WRITER = textwrap.dedent("""
     import sys
     import numpy as np
-    from roledrake.checkpoint import RunState, encode
+    from roledrake.app.checkpoint import RunState, encode
     from roledrake.config import load_scenario_text
-    from roledrake.io import atomic_write_bytes
+    from roledrake.output.io import atomic_write_bytes
     path, scenario = sys.argv[1], load_scenario_text(open(sys.argv[2]).read())
     blobs = []
     for done in (30000, 30001):

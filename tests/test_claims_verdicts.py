@@ -9,7 +9,7 @@ import numpy as np
 
 from roledrake.experiments import claims, verdict_rules
 from roledrake.experiments.mechanism import Replay, after_switch, change_rate
-from roledrake.stats import Estimate
+from roledrake.experiments.stats import Estimate
 
 SCRIPT = Path(__file__).resolve().parents[1] / "scripts" / "reproduce.py"
 

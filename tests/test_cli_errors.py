@@ -6,7 +6,7 @@ import sys
 
 import pytest
 
-from roledrake.cli import main
+from roledrake.app.cli import main
 
 QUICK = ["--task", "one_dof", "--no-record", "--quiet", "--episodes", "1",
          "--set", "task.time_limit=0.1"]
@@ -78,7 +78,7 @@ def test_a_user_error_is_one_line_and_exit_2(files, capsys, argv, problem):
 
 def test_a_corrupt_checkpoint_in_a_real_process(files):
     result = subprocess.run(
-        [sys.executable, "-m", "roledrake.cli", "run", *QUICK,
+        [sys.executable, "-m", "roledrake.app.cli", "run", *QUICK,
          "--checkpoint", str(files / "corrupt.ckpt"), "--resume"],
         capture_output=True, text=True)
     assert result.returncode == 2

@@ -78,7 +78,7 @@ def test_unknown_key_in_a_file(tmp_path):
 
 def test_cli_prints_one_line_and_no_traceback(tmp_path):
     result = subprocess.run(
-        [sys.executable, "-m", "roledrake.cli", "run", "--set",
+        [sys.executable, "-m", "roledrake.app.cli", "run", "--set",
          "metrics.w2=0.9", "--out", str(tmp_path / "out")],
         capture_output=True, text=True)
     assert result.returncode == 2

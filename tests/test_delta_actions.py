@@ -4,7 +4,7 @@ delta``) and with the 1 s discount of its ablation, worked by hand
 
 import pytest
 
-from roledrake.checkpoint import q_table_shape
+from roledrake.config import q_table_shape
 from roledrake.config import ConfigError, LearningConfig, load_scenario
 from roledrake.systems.allocator import QLearningRoleAllocator
 

@@ -25,8 +25,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from roledrake.checkpoint import claim_checkpoint, load_checkpoint
-from roledrake.cli import main
+from roledrake.app.checkpoint import claim_checkpoint, load_checkpoint
+from roledrake.app.cli import main
 
 QUICK = ["--task", "one_dof", "--no-record", "--quiet", "--episodes", "1",
          "--set", "task.time_limit=0.1"]
@@ -368,7 +368,7 @@ def test_a_full_disk_names_the_file(d, capsys, monkeypatch):
     def full(handle):
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
 
-    monkeypatch.setattr("roledrake.io.os.fsync", full)
+    monkeypatch.setattr("roledrake.output.io.os.fsync", full)
     code = main(["run", *QUICK, "--out", str(d / "full")])
     monkeypatch.undo()
     _check_one_line(code, capsys.readouterr(),

@@ -2,7 +2,7 @@ import os
 
 import pytest
 
-from roledrake.io import atomic_write_bytes, atomic_write_text
+from roledrake.output.io import atomic_write_bytes, atomic_write_text
 
 
 def test_atomic_write_replaces_whole_and_leaves_no_temporaries(tmp_path):
@@ -36,8 +36,8 @@ import json  # noqa: E402
 from pathlib import Path  # noqa: E402
 import signal  # noqa: E402
 
-from roledrake.io import (MANIFEST, ResultFileError, ResultSet,  # noqa: E402
-                          check_listed, read_manifest)
+from roledrake.output.io import (  # noqa: E402
+                                 MANIFEST, ResultFileError, ResultSet, check_listed, read_manifest)
 
 
 def _write_set(folder, files, add=False):
@@ -98,7 +98,7 @@ def test_a_failed_rename_in_the_commit_puts_the_previous_files_back(
             raise OSError(5, "Input/output error", str(source))
         return real(source, target)
 
-    monkeypatch.setattr("roledrake.io.os.replace", failing)
+    monkeypatch.setattr("roledrake.output.io.os.replace", failing)
     with pytest.raises(OSError) as error:
         _write_set(tmp_path, {"a.csv": "new a\n", "b.md": "new b\n",
                               "c.txt": "new c\n"})
@@ -117,7 +117,7 @@ def test_a_failed_manifest_write_puts_the_previous_files_back(
     def full(*args):
         raise OSError(28, "No space left on device", str(tmp_path / MANIFEST))
 
-    monkeypatch.setattr("roledrake.io.atomic_write_text", full)
+    monkeypatch.setattr("roledrake.output.io.atomic_write_text", full)
     with pytest.raises(OSError):
         with ResultSet(tmp_path) as staging:
             atomic_write_bytes(staging / "a.csv", b"new a\n")
@@ -135,7 +135,7 @@ def test_a_signal_during_the_commit_waits_for_it(tmp_path, monkeypatch):
             signal.raise_signal(signal.SIGINT)   # Ctrl-C mid-commit
         return real(source, target)
 
-    monkeypatch.setattr("roledrake.io.os.replace", interrupted)
+    monkeypatch.setattr("roledrake.output.io.os.replace", interrupted)
     # Python's own Ctrl-C handler, whatever an earlier test left in place.
     before = signal.signal(signal.SIGINT, signal.default_int_handler)
     try:

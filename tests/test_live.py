@@ -88,7 +88,7 @@ def _open(browser, url, shim=False):
 
 
 def _check_folder(out):
-    from roledrake.results import load
+    from roledrake.output.results import load
     run = load(out)
     assert run.summary["provenance"]["operator"].startswith("live person")
     for name in ("episodes.csv", "series.csv.gz", "policy.npz",
@@ -200,9 +200,9 @@ def test_a_speed_intent_moves_the_reference_on_a_leash():
 
 def test_live_refuses_a_machine_slower_than_real_time(tmp_path, capsys,
                                                       monkeypatch):
-    import roledrake.live
-    from roledrake.cli import main
-    monkeypatch.setattr(roledrake.live, "MIN_REALTIME_RATE", 1e6)
+    import roledrake.app.live
+    from roledrake.app.cli import main
+    monkeypatch.setattr(roledrake.app.live, "MIN_REALTIME_RATE", 1e6)
     status = main(["live", "--task", "one_dof", "--out",
                    str(tmp_path / "out")])
     assert status == 2

@@ -7,7 +7,7 @@ a hand-made log."""
 import numpy as np
 import pytest
 
-from roledrake import bench
+from roledrake.experiments import validity
 from roledrake.experiments.mechanism import (ACTION_LAG, encoder_of,
                                              learning_trace)
 from roledrake.runner import EpisodeRunner
@@ -25,10 +25,10 @@ def _agreement(lag, states, alpha, table, actions):
 @pytest.mark.slow
 def test_the_role_after_a_step_is_the_next_alpha_sample():
     limit = ["task.time_limit=2.5"]
-    learner = EpisodeRunner(bench.scenario_for("one_dof", [], limit))
+    learner = EpisodeRunner(validity.scenario_for("one_dof", [], limit))
     for episode in range(2):
         learner.run_episode(episode)
-    greedy = bench.scenario_for("one_dof", [], [
+    greedy = validity.scenario_for("one_dof", [], [
         *limit, "learning.mode=frozen"])
     runner = EpisodeRunner(greedy, q_table=learner.q_table)
     result = runner.run_episode(0)
@@ -50,7 +50,7 @@ def test_learning_trace_counts_states_switches_and_untried_actions():
     # k-th action in turn, so the state has an untried action until all 6
     # were taken (steps 0-5). Installation 2: two states alternating, the
     # role held at 0.4: the new state has untried actions at both visits.
-    scenario = bench.scenario_for("one_dof", [])
+    scenario = validity.scenario_for("one_dof", [])
     fuzzy = scenario.fuzzy
     ranges = [fuzzy.force_range, fuzzy.force_rate_range,
               fuzzy.position_range, fuzzy.acceleration_range]

@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from roledrake.visualization import start_meshcat
+from roledrake.output.visualization import start_meshcat
 
 LISTEN = "0A"   # TCP state code in /proc/net/tcp*
 LOOPBACK = {"0100007F",                               # 127.0.0.1

@@ -198,7 +198,7 @@ def test_the_watch_runs_at_the_learning_period_with_a_visualizer():
     """The visualizer's publishes (32 per s, off the 1 ms grid) add
     simulator steps; the watch still runs at every multiple of the
     learning period and nowhere else, as without a visualizer."""
-    from roledrake.visualization import start_meshcat
+    from roledrake.output.visualization import start_meshcat
 
     scenario = load_scenario(task="one_dof", overrides=[
         "episodes=1", f"task.time_limit={TIME_LIMIT}"])

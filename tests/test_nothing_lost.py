@@ -13,9 +13,9 @@ import zipfile
 import numpy as np
 import pytest
 
-from roledrake.cli import main
-from roledrake.io import MANIFEST, ResultFileError
-from roledrake.results import load, read_summary
+from roledrake.app.cli import main
+from roledrake.output.io import MANIFEST, ResultFileError
+from roledrake.output.results import load, read_summary
 
 QUICK = ["--task", "one_dof", "--no-record", "--quiet", "--set",
          "task.time_limit=0.2"]
@@ -163,7 +163,7 @@ def test_evaluate_refuses_an_all_nan_policy_before_simulating(
     def simulated(*args, **kwargs):
         raise AssertionError("evaluate simulated a refused policy")
 
-    monkeypatch.setattr("roledrake.evaluate.evaluate", simulated)
+    monkeypatch.setattr("roledrake.app.evaluate.evaluate", simulated)
     assert main(["evaluate", str(run), "--seeds", "1", "--workers",
                  "1"]) == 2
     line = _one_line(capsys)
@@ -173,7 +173,8 @@ def test_evaluate_refuses_an_all_nan_policy_before_simulating(
 
 def test_evaluate_refuses_an_out_folder_before_simulating(run, capsys,
                                                           monkeypatch):
-    monkeypatch.setattr("roledrake.evaluate.evaluate", None)   # not reached
+    # Not reached.
+    monkeypatch.setattr("roledrake.app.evaluate.evaluate", None)
     before = _snapshot(run)
     assert main(["evaluate", str(run), "--seeds", "1", "--out",
                  str(run)]) == 2

@@ -11,10 +11,11 @@ import pytest
 
 from roledrake import experiments as ex
 from roledrake.experiments import oracle_cache
+from roledrake.output import provenance
 from roledrake.experiments.oracle import (coordinate_on_table,
                                           installations_left,
                                           oracle_installations)
-from roledrake.stats import ratio_ci
+from roledrake.experiments.stats import ratio_ci
 from roledrake.sweep import CountingExecutor, pool_size
 
 # 2.5 s: the 1-DOF panel reaches the approach phase, not the opening.
@@ -96,12 +97,12 @@ def test_the_code_fingerprint_follows_every_source_file(tmp_path):
     source = tmp_path / "systems" / "law.py"
     source.write_text("GAIN = 1\n")
     (tmp_path / "notes.txt").write_text("not code")
-    before = oracle_cache.tree_digest(tmp_path, "drake 1")
+    before = provenance.tree_digest(tmp_path, "drake 1")
     (tmp_path / "notes.txt").write_text("still not code")
-    assert oracle_cache.tree_digest(tmp_path, "drake 1") == before
-    assert oracle_cache.tree_digest(tmp_path, "drake 2") != before
+    assert provenance.tree_digest(tmp_path, "drake 1") == before
+    assert provenance.tree_digest(tmp_path, "drake 2") != before
     source.write_text("GAIN = 2\n")
-    assert oracle_cache.tree_digest(tmp_path, "drake 1") != before
+    assert provenance.tree_digest(tmp_path, "drake 1") != before
 
 
 def test_a_result_file_that_is_not_one_is_ignored(tmp_path, monkeypatch):
@@ -195,7 +196,7 @@ def test_roledrake_oracle_writes_its_files_as_one_set(exhaustive, tmp_path,
     # folder's manifest; Ctrl-C while they are written leaves the previous
     # pair whole (not a new oracle.json beside an old oracle.md).
     from roledrake.experiments import oracle_command as command
-    from roledrake.io import MANIFEST, read_manifest
+    from roledrake.output.io import MANIFEST, read_manifest
     monkeypatch.setattr(command, "installations_left", lambda *a: 0)
     monkeypatch.setattr(command, "run_oracle",
                         lambda *args, **kwargs: exhaustive)
@@ -225,7 +226,7 @@ def test_roledrake_oracle_writes_its_files_as_one_set(exhaustive, tmp_path,
 def test_roledrake_oracle_runs_then_reads_its_search_back(tmp_path,
                                                           monkeypatch,
                                                           capsys):
-    from roledrake.cli import main
+    from roledrake.app.cli import main
     from roledrake.experiments import oracle_command as command
     monkeypatch.setenv("ROLEDRAKE_CACHE", str(tmp_path / "cache"))
     monkeypatch.setitem(command.ORACLE, "one_dof", ex.OracleSize(

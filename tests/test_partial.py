@@ -15,10 +15,10 @@ import numpy as np
 import pytest
 
 from roledrake import partial
-from roledrake.cli import main
+from roledrake.app.cli import main
 from roledrake.experiments import PRESETS
 from roledrake.experiments.report import reproduce
-from roledrake.io import MANIFEST
+from roledrake.output.io import MANIFEST
 from roledrake.partial import PARTIAL, PartialStore
 
 QUICK = ["--task", "one_dof", "--no-record", "--quiet", "--set",
@@ -246,7 +246,7 @@ def test_an_interrupted_evaluation_keeps_its_seeds(run_folder, tmp_path,
     # Only what its manifest lists is removed: the user's file stays.
     assert [path.name for path in folder.iterdir()] == ["notes.txt"]
     # The run folder loads with its evaluation listed.
-    from roledrake.results import load
+    from roledrake.output.results import load
     load(run_folder)
 
 
@@ -273,7 +273,7 @@ def test_a_terminated_evaluation_process_keeps_its_seeds(run_folder):
 
 def test_a_kept_unit_reads_back_bit_for_bit():
     from roledrake.experiments.bench import TimedRun
-    from roledrake.results import RunResult
+    from roledrake.output.results import RunResult
     value = TimedRun(RunResult(
         episodes=[{"oes": 0.1 + 0.2, "reached": True, "ticks": 3,
                    "status": "time limit", "nan": float("nan"),

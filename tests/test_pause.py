@@ -83,7 +83,7 @@ def test_an_episode_run_on_past_its_end_is_cut_back_to_it():
     episode (reached at a tick inside a period) runs on to the period's
     end; recorded, a monitor stops it on its last tick. Both give the same
     episode, bit for bit."""
-    from roledrake.visualization import start_meshcat
+    from roledrake.output.visualization import start_meshcat
 
     scenario = _scenario()
     runner = EpisodeRunner(scenario)

@@ -6,8 +6,8 @@ mean over a light trace."""
 import numpy as np
 import pytest
 
-from roledrake import plots
-from roledrake.results import EpisodeResult
+from roledrake.output import plots
+from roledrake.output.results import EpisodeResult
 
 
 def _result(episode, oes, series=None):

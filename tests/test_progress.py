@@ -2,7 +2,7 @@
 
 import io
 
-from roledrake.progress import Progress
+from roledrake.output.progress import Progress
 
 
 class Terminal(io.StringIO):

@@ -77,7 +77,7 @@ def test_a_fence_swallowing_prose_is_caught(broken):
 
 
 def test_code_with_comments_and_calls_is_not_prose():
-    fine = ("```python\nfrom roledrake.results import load\n\n"
+    fine = ("```python\nfrom roledrake.output.results import load\n\n"
             "run = load(\"roledrake-results\")\n"
             "# The learned policy, frozen, on new seeds.\n```\n\n"
             "```bash\nroledrake run --task one_dof --episodes 3\n```\n")

@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 
 from roledrake.config import load_scenario
-from roledrake.recording import css_colour, save_recording
+from roledrake.output.recording import css_colour, save_recording
 from roledrake.runner import EpisodeRunner
-from roledrake.visualization import (ARROW_FLOOR, ARROW_HEAD, ARROW_MAX,
-                                     ARROW_MIN, ARROW_SCALE, LEGEND,
-                                     arrow_length, start_meshcat)
+from roledrake.output.visualization import (ARROW_FLOOR, ARROW_HEAD, ARROW_MAX,
+                                            ARROW_MIN, ARROW_SCALE, LEGEND,
+                                            arrow_length, start_meshcat)
 
 CHROMIUM = shutil.which("chromium")
 # Outside CI a machine without Chromium skips the browser test; in CI

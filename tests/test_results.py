@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from roledrake.config import load_scenario
-from roledrake.results import (episodes_csv, learning_summary, series_csv,
-                               write_results)
+from roledrake.output.results import (episodes_csv, learning_summary,
+                                      series_csv, write_results)
 from roledrake.runner import EpisodeResult
 
 

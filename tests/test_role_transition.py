@@ -13,10 +13,10 @@ import dataclasses
 import numpy as np
 import pytest
 
-from roledrake.cli import main
+from roledrake.app.cli import main
 from roledrake.config import (AdmittanceConfig, ConfigError, RoleTransition,
                               load_scenario)
-from roledrake.results import episodes_csv
+from roledrake.output.results import episodes_csv
 from roledrake.runner import EpisodeRunner
 from roledrake.systems import AdmittanceController
 

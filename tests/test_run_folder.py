@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 
 from roledrake import experiments as ex
-from roledrake.cli import main
+from roledrake.app.cli import main
 from roledrake.config import dump_scenario
-from roledrake.results import OldFormatError, column, load, strict_json
+from roledrake.output.results import OldFormatError, column, load, strict_json
 from roledrake.sweep import run_scenario, run_sweep
 
 # A 1-DOF run of 0.4 s installations (about 0.1 s of compute each).
@@ -132,7 +132,7 @@ def test_version_names_roledrake_and_drake(capsys):
 
 def test_python_m_roledrake_runs_the_command_inside_the_guard(capsys,
                                                               monkeypatch):
-    # roledrake/__main__.py and roledrake/program.py, in this process: the
+    # roledrake/__main__.py and roledrake/app/program.py, in this process: the
     # command line's answer and exit status, and a user's error as one
     # line with exit status 2.
     import runpy
@@ -195,7 +195,7 @@ def test_load_and_evaluate_round_trip_bit_for_bit(tmp_path, capsys):
 def test_ctrl_c_keeps_the_completed_episodes_marked_partial(tmp_path):
     out = tmp_path / "interrupted"
     process = subprocess.Popen(
-        [sys.executable, "-m", "roledrake.cli", *RUN, "--episodes", "300",
+        [sys.executable, "-m", "roledrake.app.cli", *RUN, "--episodes", "300",
          "--out", str(out)],
         stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
     # Without --quiet, one line per episode; not a terminal: no bar.

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from pydrake.systems.framework import DiagramBuilder
 
-from roledrake.cli import main
+from roledrake.app.cli import main
 from roledrake.config import ConfigError, load_scenario
 from roledrake.station import add_station, analyze_arm_path
 

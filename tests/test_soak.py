@@ -1,29 +1,38 @@
-"""The soak harness counts episodes, failures and memory."""
+"""The soak harness (benchmarks/soak.py) counts episodes, failures and
+memory."""
 
-import pytest
+import re
+import subprocess
+import sys
+from pathlib import Path
 
-from roledrake.config import load_scenario
-from roledrake.soak import rss_mb, soak
+SOAK = Path(__file__).resolve().parent.parent / "benchmarks" / "soak.py"
+
+
+def soak(*arguments):
+    return subprocess.run([sys.executable, str(SOAK), *arguments],
+                          capture_output=True, text=True, timeout=120)
 
 
 def test_soak_runs_consecutive_episodes_and_reports_memory():
-    scenario = load_scenario(task="one_dof", overrides=[
-        "task.time_limit=0.05", "visualization.record=false"])
-    seen = []
-    result = soak(scenario, 12, progress=lambda r: seen.append(r.episode))
-    assert seen == list(range(12))
-    assert result.episodes == 12 and result.failures == 0
-    assert result.statuses == {"time limit": 12}
-    assert 10 < result.rss_start_mb <= rss_mb() + 1
-    assert result.rss_growth_mb == pytest.approx(
-        result.rss_end_mb - result.rss_start_mb)
-    assert result.wall_time > 0
+    completed = soak("--episodes", "12", "--time-limit", "0.05")
+    assert completed.returncode == 0, completed.stderr
+    assert ("12 episodes of one_dof (time limit 0.05 s) in one process; "
+            "0 failures; statuses {'time limit': 12}") in completed.stdout
+    before, start, end, growth = map(float, re.search(
+        r"RSS ([\d.]+) MB before the build, ([\d.]+) MB after episode 1, "
+        r"([\d.]+) MB after episode 12: growth ([+-][\d.]+) MB",
+        completed.stdout).groups())
+    assert 10 < before <= start
+    assert abs(growth - (end - start)) <= 0.11   # printed to 0.1 MB
+    # A line every max(1, episodes // 10) episodes.
+    assert completed.stderr.count("RSS") == 12
 
 
-def test_a_failing_episode_is_counted():
-    scenario = load_scenario(task="one_dof", overrides=[
-        "task.time_limit=0.3", "visualization.record=false",
-        "admittance.max_force=0.5", "admittance.max_saturation_time=0.05"])
-    result = soak(scenario, 2)
-    assert result.failures == 2
-    assert all(status.startswith("diverged") for status in result.statuses)
+def test_a_failing_episode_is_counted_and_fails_the_command():
+    completed = soak("--episodes", "2", "--time-limit", "0.3",
+                     "--set", "admittance.max_force=0.5",
+                     "--set", "admittance.max_saturation_time=0.05")
+    assert completed.returncode == 1
+    assert "2 failures" in completed.stdout
+    assert completed.stdout.count("'diverged: admittance at its limits") == 2

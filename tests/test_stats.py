@@ -9,10 +9,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from roledrake.stats import (Estimate, bootstrap_ci, geometric_mean_ci,
-                             holm, mean_ci, paired_difference, pearson,
-                             plateau_test, ratio_ci, ratio_of_means_ci,
-                             slope_ci)
+from roledrake.experiments.stats import (
+                                         Estimate, bootstrap_ci, geometric_mean_ci, holm, mean_ci,
+                                         paired_difference, pearson, plateau_test, ratio_ci, ratio_of_means_ci,
+                                         slope_ci)
 
 
 def test_mean_ci_of_a_known_sample():

@@ -61,9 +61,9 @@ def test_any_executor_and_starting_q_table():
 @pytest.mark.slow
 def test_learning_log_is_what_a_logged_rerun_sees():
     """The learning log a run returns through a process pool is the
-    features log and alpha_1 series that bench.run reads after each
+    features log and alpha_1 series that validity.run reads after each
     episode of the same scenario, so the trace is the same."""
-    from roledrake import bench
+    from roledrake.experiments import validity
     from roledrake.experiments.mechanism import learning_trace
     scenario = _scenarios()[0]
     [logged, plain] = run_sweep([scenario, scenario], workers=2,
@@ -71,7 +71,7 @@ def test_learning_log_is_what_a_logged_rerun_sees():
     assert plain.learning_log is None
     _same(logged, plain)
     signals = []
-    rerun = bench.run(scenario, scenario.episodes, signals)
+    rerun = validity.run(scenario, scenario.episodes, signals)
     assert len(logged.learning_log) == scenario.episodes == 2
     for episode, result, features in zip(logged.learning_log, rerun,
                                          signals):

@@ -32,11 +32,11 @@ from roledrake.config.schema import (ARM_IK_METHODS, ARM_MODEL_URL,
                                      TaskConfig, UpdateRule,
                                      VariableDampingConfig,
                                      VisualizationConfig, ZoneBanditConfig,
-                                     allocator_kind,
+                                     allocator_kind, q_table_shape,
                                      default_scenario, scenario_fields)
 from roledrake.config.validation import (MAX_FEEDBACK_DELAY,
-                                       MAX_SETS_PER_SIGNAL, MAX_TIME_LIMIT,
-                                       MAX_TIME_STEP, MIN_TIME_STEP, validate)
+                                         MAX_SETS_PER_SIGNAL, MAX_TIME_LIMIT,
+                                         MAX_TIME_STEP, MIN_TIME_STEP, validate)
 
 __all__ = [
     "ARM_IK_METHODS", "ARM_MODEL_URL", "FEATURE_NAMES", "MAX_FEEDBACK_DELAY",
@@ -54,6 +54,7 @@ __all__ = [
     "SensingConfig", "SensorModel", "TaskConfig", "UpdateRule",
     "VariableDampingConfig", "VisualizationConfig", "ZoneBanditConfig",
     "allocator_kind", "default_scenario", "dump_scenario", "load_scenario",
+    "q_table_shape",
     "scenario_fields",
     "load_scenario_text", "validate",
 ]

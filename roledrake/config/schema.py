@@ -12,7 +12,7 @@ Loading is in :mod:`roledrake.config.load`, range checks in
 """
 
 import dataclasses
-from typing import Dict, List, Union
+from typing import Dict, List, Optional, Tuple, Union
 
 # The sections that live in their own modules, re-exported: this module
 # is the whole YAML format.
@@ -294,6 +294,26 @@ def allocator_kind(scenario: Scenario) -> str:
     if scenario.learning.algorithm == AllocatorAlgorithm.FUZZY:
         return AllocatorKind.FUZZY_Q.value
     return AllocatorKind.Q_LEARNING.value
+
+
+def q_table_shape(scenario: Scenario) -> Optional[Tuple[int, int]]:
+    """(fuzzy states, actions) of the scenario's Q-table, for the tabular
+    allocators (the phase schedule holds one, unused): sets_per_signal to
+    the power of the fuzzy signals, one per ``*_range`` field of
+    ``scenario.fuzzy``; None for any other allocator (which checks the
+    shape itself when given the state)."""
+    if allocator_kind(scenario) not in (AllocatorKind.Q_LEARNING,
+                                        AllocatorKind.FUZZY_Q,
+                                        AllocatorKind.SCHEDULE):
+        return None
+    signals = sum(field.name.endswith("_range")
+                  for field in dataclasses.fields(scenario.fuzzy))
+    states = scenario.fuzzy.sets_per_signal ** signals
+    if (allocator_kind(scenario) == AllocatorKind.Q_LEARNING
+            and scenario.learning.action_form == ActionForm.DELTA):
+        # One row per fuzzy state and current role; three moves.
+        return (states * len(scenario.learning.actions), 3)
+    return (states, len(scenario.learning.actions))
 
 
 def default_scenario(task: str = "arm") -> Scenario:

@@ -7,7 +7,7 @@ Per row: the mean OES with its 95 % BCa bootstrap interval and the geometric-mea
 ratio to the best fixed role, both read from ``leaderboard.csv``, and the
 ratio to the previous row, paired per held-out unit (operator, seed: the
 mean OES of its installations) from ``runs.csv``
-(:func:`roledrake.stats.ratio_ci`).
+(:func:`roledrake.experiments.stats.ratio_ci`).
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from collections import defaultdict
 from typing import Dict, List, Sequence, Tuple
 
 from roledrake.experiments.bench import PAPER_ABLATION
-from roledrake.stats import ratio_ci
+from roledrake.experiments.stats import ratio_ci
 
 # The rows, in order: the literal learner, then each cumulative variant.
 ROWS = ("q_learning", *(name for name, _ in PAPER_ABLATION))

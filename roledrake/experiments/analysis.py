@@ -10,8 +10,8 @@ import numpy as np
 
 from roledrake.config import Scenario
 from roledrake.experiments.plan import RunSpec, Study
-from roledrake.results import comparison_window
-from roledrake.stats import Estimate, bootstrap_ci
+from roledrake.output.results import comparison_window
+from roledrake.experiments.stats import Estimate, bootstrap_ci
 from roledrake.sweep import RunResult
 from roledrake.systems.metrics import oes, scored_columns
 from roledrake.task import APPROACH_DISTANCE, START_PHASE
@@ -103,7 +103,8 @@ def phase_means(result: RunResult, scenario: Scenario,
 
 def estimate_columns(matrix: np.ndarray) -> Tuple[np.ndarray, ...]:
     """Mean and 95 % bootstrap interval (low, high) of each column over
-    the rows' finite values (:func:`~roledrake.stats.bootstrap_ci`)."""
+    the rows' finite values
+    (:func:`~roledrake.experiments.stats.bootstrap_ci`)."""
     estimates: List[Estimate] = [bootstrap_ci(column)
                                  for column in matrix.T]
     return tuple(np.array([getattr(e, name) for e in estimates])

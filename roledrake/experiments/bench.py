@@ -1,8 +1,8 @@
 """`roledrake bench`: role allocators on one bench (docs/guide/bench.md).
 
 Every allocator meets a population of simulated operators
-(:mod:`roledrake.population`): operators drawn by seed from the literature
-ranges, in every named variant (the strata), each of its own draw.
+(:mod:`roledrake.experiments.population`): operators drawn by seed from
+the literature ranges, in every named variant (the strata), each of its own draw.
 Allocators that learn train on the *training* operators and seeds, one
 learned state carried from run to run through all of them, and are scored
 frozen (``learning.mode: frozen``) on *held-out* operators and seeds; the
@@ -29,8 +29,8 @@ from roledrake.experiments.oracle import (OracleResult, installations_left,
                                           schedule_text)
 from roledrake.experiments.presets import ORACLE as ORACLE_SIZES
 from roledrake.experiments.presets import OracleSearch, OracleSize
-from roledrake.population import Operator, population
-from roledrake.results import RunResult
+from roledrake.experiments.population import Operator, population
+from roledrake.output.results import RunResult
 from roledrake.sweep import CountingExecutor, run_scenario, worker_pool
 
 # Built-in allocators that learn (trained, then scored frozen).

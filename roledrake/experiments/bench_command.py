@@ -24,9 +24,9 @@ from roledrake.experiments.bench_cost import (calibrate, estimate,
 from roledrake.experiments.leaderboard import (leaderboard, leaderboard_csv,
                                                leaderboard_markdown,
                                                runs_csv)
-from roledrake.io import ResultSet, atomic_write_text
+from roledrake.output.io import ResultSet, atomic_write_text
 from roledrake.partial import PARTIAL, PartialError, PartialStore
-from roledrake.progress import Progress
+from roledrake.output.progress import Progress
 from roledrake.sweep import worker_pool
 
 # Workers the --full estimate is printed for besides --workers.
@@ -160,7 +160,7 @@ def _bench(preset: BenchPreset, overrides: Sequence[str], workers: int,
              "leaderboard.md": _page(table, timed, command)}
     from roledrake.experiments.bench_figures import figure_name, plot_columns
     # The tables and figures go to a staging folder and replace the
-    # previous bench in ``out`` as one set (roledrake.io.ResultSet): an
+    # previous bench in ``out`` as one set (roledrake.output.io.ResultSet): an
     # interrupt or error while they are written leaves the previous
     # bench whole, never a mix of two. A figure skipped now (every value
     # 0) that an earlier bench wrote goes with the rest of that bench.

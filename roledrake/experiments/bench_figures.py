@@ -21,9 +21,9 @@ import numpy as np  # noqa: E402
 from roledrake.experiments.bench import ORACLE, BenchRun  # noqa: E402
 from roledrake.experiments.leaderboard import (METRICS, RATIOS,  # noqa: E402
                                                Leaderboard, unit_means)
-from roledrake.io import atomic_write_bytes  # noqa: E402
-from roledrake.plots import plain_axis  # noqa: E402
-from roledrake.results import column  # noqa: E402
+from roledrake.output.io import atomic_write_bytes  # noqa: E402
+from roledrake.output.plots import plain_axis  # noqa: E402
+from roledrake.output.results import column  # noqa: E402
 
 
 def _unit_values(runs: Sequence[BenchRun], board: Leaderboard,

@@ -20,7 +20,7 @@ import time
 from typing import Dict, List, Optional, Sequence, Tuple
 
 from roledrake.config import LearningMode, load_scenario_text
-from roledrake.results import EpisodeResult
+from roledrake.output.results import EpisodeResult
 from roledrake.runner import EpisodeRunner, PausedEpisode
 from roledrake.task import TaskGeometry
 

@@ -19,9 +19,9 @@ from roledrake.experiments.analysis import (curves, episode_values,
 from roledrake.experiments.oracle import OracleResult, schedule_text
 from roledrake.experiments.plan import AMENDED_NAME, Cell, RunSpec, Study
 from roledrake.experiments.presets import FIXED_ROLES, TASK_NAMES
-from roledrake.stats import (Estimate, bootstrap_ci, mean_ci,
-                             paired_difference, pearson, plateau_test,
-                             ratio_ci, run_slopes, slope_ci)
+from roledrake.experiments.stats import (Estimate, bootstrap_ci, mean_ci,
+                                         paired_difference, pearson, plateau_test,
+                                         ratio_ci, run_slopes, slope_ci)
 from roledrake.task import APPROACH_DISTANCE, START_PHASE
 
 # Claim 1 levels off when the slope's CI lies within +-2 % per episode.

@@ -16,12 +16,12 @@ from typing import Dict, List, Sequence, Tuple
 import numpy as np
 
 from roledrake.experiments.bench import ORACLE, BenchRun
-from roledrake.results import column
-from roledrake.stats import Estimate, bootstrap_ci, holm, ratio_ci
+from roledrake.output.results import column
+from roledrake.experiments.stats import Estimate, bootstrap_ci, holm, ratio_ci
 
 # Columns of the board, from the episodes' figures: (field, label); THF
 # and TJerk are the time integrals. The CSVs name each by its unit-carrying
-# name (roledrake.results.column: thf_N_s, ...).
+# name (roledrake.output.results.column: thf_N_s, ...).
 METRICS = (("oes", "OES"), ("thf_integral", "THF (N s)"),
            ("tjerk_integral", "TJerk (m/s^2)"),
            ("overshoot", "overshoot (m)"), ("time_outside", "time outside (s)"),
@@ -169,7 +169,7 @@ def leaderboard(runs: Sequence[BenchRun], best_fixed: str) -> Leaderboard:
 
 def leaderboard_csv(board: Leaderboard) -> str:
     """Tidy: one row per allocator and quantity (by its unit-carrying
-    name, :func:`roledrake.results.column`), mean, CI and n."""
+    name, :func:`roledrake.output.results.column`), mean, CI and n."""
     stream = io.StringIO()
     writer = csv.writer(stream)
     writer.writerow(("allocator", "quantity", "mean", "ci_low", "ci_high",

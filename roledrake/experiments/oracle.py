@@ -43,7 +43,7 @@ from roledrake.experiments import oracle_cache
 from roledrake.experiments.branching import run_schedules, schedule_mode
 from roledrake.experiments.presets import (TASK_NAMES, OracleSearch,
                                            OracleSize, Overrides)
-from roledrake.stats import Estimate, bootstrap_ci, ratio_ci
+from roledrake.experiments.stats import Estimate, bootstrap_ci, ratio_ci
 from roledrake.sweep import pool_size
 from roledrake.task import TaskGeometry
 
@@ -98,7 +98,8 @@ class OracleResult:
     def ratio(self) -> Estimate:
         """Held-out OES(oracle) / OES(best fixed): the geometric mean of
         the paired ratios over the held-out units, with the 95 % t
-        interval of the log ratios (:func:`roledrake.stats.ratio_ci`)."""
+        interval of the log ratios
+        (:func:`roledrake.experiments.stats.ratio_ci`)."""
         return ratio_ci(self.oracle_test, self.fixed_test)
 
     @property

@@ -11,16 +11,14 @@ read as one is ignored and written anew.
 
 from __future__ import annotations
 
-import functools
 import hashlib
 import json
 import os
 from pathlib import Path
 from typing import Optional
 
-import roledrake
-from roledrake.io import atomic_write_text
-from roledrake.provenance import version
+from roledrake.output.io import atomic_write_text
+from roledrake.output.provenance import code_fingerprint
 
 
 def folder() -> Path:
@@ -29,24 +27,6 @@ def folder() -> Path:
     base = (Path(root) if root else
             Path(os.path.expanduser("~")) / ".cache" / "roledrake")
     return base / "oracle"
-
-
-def tree_digest(folder: Path, salt: str = "") -> str:
-    """SHA-256 of ``salt`` and of every Python file and model under
-    ``folder`` (their relative paths and bytes)."""
-    digest = hashlib.sha256(salt.encode())
-    for path in sorted(folder.rglob("*")):
-        if path.suffix in (".py", ".urdf", ".sdf", ".xml") and path.is_file():
-            digest.update(str(path.relative_to(folder)).encode())
-            digest.update(path.read_bytes())
-    return digest.hexdigest()
-
-
-@functools.lru_cache(maxsize=1)
-def code_fingerprint() -> str:
-    """The :func:`tree_digest` of the installed package, salted with
-    Drake's version."""
-    return tree_digest(Path(roledrake.__file__).parent, str(version("drake")))
 
 
 def key(*parts) -> str:

@@ -21,8 +21,8 @@ from roledrake.experiments.oracle import (OracleResult, installations_left,
                                           schedule_text)
 from roledrake.experiments.presets import ORACLE
 from roledrake.experiments.report import markdown_table
-from roledrake.io import ResultSet, atomic_write_text
-from roledrake.progress import Progress
+from roledrake.output.io import ResultSet, atomic_write_text
+from roledrake.output.progress import Progress
 from roledrake.sweep import CountingExecutor, worker_pool
 
 
@@ -95,7 +95,7 @@ def oracle_command(tasks: Sequence[str], workers: int, out: Path,
     page = (f"# Oracle\n\nWritten by `{command}`.\n\n{timed}.\n\n{table}\n"
             + "".join(f"- {cost_line(r)}\n" for r in results))
     # The two files go to a staging folder and replace the previous
-    # oracle's in ``out`` as one set (roledrake.io.ResultSet): an
+    # oracle's in ``out`` as one set (roledrake.output.io.ResultSet): an
     # interrupt or error while they are written leaves the previous pair
     # whole, never a new oracle.json beside an old oracle.md. (The search
     # itself is kept in its cache file, oracle_cache, written on its own.)

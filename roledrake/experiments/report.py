@@ -28,12 +28,12 @@ from roledrake.experiments.plan import (SERIES_EPISODES, Plan, Study,
                                         run_study, study_cost)
 from roledrake.experiments.presets import TASK_NAMES, Preset
 from roledrake.experiments.why import greedy_table, learning_table
-from roledrake.io import ResultSet, atomic_write_text, write_csv
+from roledrake.output.io import ResultSet, atomic_write_text, write_csv
 from roledrake.partial import PARTIAL, PartialStore
-from roledrake.plots import Panel, plot_panels
-from roledrake.results import column
-from roledrake.progress import Progress
-from roledrake.stats import bootstrap_ci
+from roledrake.output.plots import Panel, plot_panels
+from roledrake.output.results import column
+from roledrake.output.progress import Progress
+from roledrake.experiments.stats import bootstrap_ci
 from roledrake.sweep import worker_pool
 
 ALGORITHM_LABELS = {"crisp": "crisp table", "fuzzy": "fuzzy rules"}
@@ -369,7 +369,7 @@ def _reproduce(preset: Preset, workers: int, out: Path, command: str,
                           lambda cost: bar.update(cost / workers))
     simulated = time.perf_counter() - started
     # The report goes to a staging folder and replaces the previous one
-    # in ``out`` as one set (roledrake.io.ResultSet): an interrupt while
+    # in ``out`` as one set (roledrake.output.io.ResultSet): an interrupt while
     # it is written leaves the previous report whole. Of the previous
     # set, only files its manifest lists are removed.
     result_set = ResultSet(out)

@@ -17,7 +17,7 @@ from roledrake.experiments.claims import fixed_vs_learned
 from roledrake.experiments.mechanism import SWITCH_WINDOW_STEPS
 from roledrake.experiments.plan import Study
 from roledrake.experiments.presets import TASK_NAMES
-from roledrake.stats import bootstrap_ci, geometric_mean_ci
+from roledrake.experiments.stats import bootstrap_ci, geometric_mean_ci
 from roledrake.systems.metrics import scored_columns
 
 

@@ -14,9 +14,9 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 
 from roledrake.config import Scenario, dump_scenario
-from roledrake.io import atomic_write_bytes, atomic_write_text
-from roledrake.results.episode import (EPISODE_COLUMNS, EPISODE_FIELDS,
-                                       EpisodeResult, run_summary)
+from roledrake.output.io import atomic_write_bytes, atomic_write_text
+from roledrake.output.results.episode import (EPISODE_COLUMNS, EPISODE_FIELDS,
+                                              EpisodeResult, run_summary)
 
 
 
@@ -50,7 +50,7 @@ def series_csv(result: EpisodeResult) -> str:
 
 
 # Every file roledrake writes into a run folder, each listed in the
-# folder's manifest.json when written (roledrake.io.ResultSet); a run
+# folder's manifest.json when written (roledrake.output.io.ResultSet); a run
 # removes only the files of an earlier run that its manifest lists.
 RUN_FILES = ("episodes.csv", "last_episode.csv", "summary.json",
              "scenario.yaml", "policy.npz", "series.csv.gz",
@@ -143,7 +143,7 @@ def write_results(out_dir: Path, scenario: Scenario,
         scenario, results: the run.
         q_table: the learned Q-table after ``results``.
         provenance: goes into summary.json (see
-            :func:`roledrake.provenance.provenance`).
+            :func:`roledrake.output.provenance.provenance`).
         partial: the run was interrupted after ``results``.
         series: write series.csv.gz; None writes it when it holds at most
             :data:`SERIES_AUTO_LIMIT` values.
@@ -180,37 +180,36 @@ def write_run_set(out: Path, scenario: Scenario,
                   results: Sequence[EpisodeResult], q_table,
                   provenance: Dict[str, object], partial: bool = False,
                   series: Optional[bool] = None,
-                  reference_episodes: int = 0, meshcat=None,
+                  reference: Optional[Dict[str, float]] = None,
+                  reference_label: str = "", meshcat=None,
                   visualizer=None):
     """The run folder ``roledrake run`` writes, as one set
-    (:class:`roledrake.io.ResultSet`: an error or a second Ctrl-C while the
-    files are written leaves the folder's previous set as it was): the
-    files of :func:`write_results`, the learning curve (with the best
-    fixed role of ``reference_episodes`` installations, if > 0, unless
-    ``partial``), the last episode's plot and, given ``meshcat``, its
+    (:class:`roledrake.output.io.ResultSet`: an error or a second Ctrl-C
+    while the files are written leaves the folder's previous set as it was): the
+    files of :func:`write_results`, the learning curve (with the mean
+    figures ``reference`` of a reference, e.g. the best fixed role's,
+    drawn and labelled ``reference_label``, unless ``partial``), the last
+    episode's plot and, given ``meshcat``, its
     animation as recording.html (with ``visualizer``'s overlay samples).
 
     Returns:
         (files written, by name, as paths in ``out``; the files of an
         earlier set there that this one removed).
     """
-    from roledrake.io import ResultSet
-    from roledrake.plots import plot_episode, plot_learning_curve
+    from roledrake.output.io import ResultSet
+    from roledrake.output.plots import plot_episode, plot_learning_curve
     from roledrake.task import TaskGeometry, phase_starts
-    from roledrake.recording import save_recording
+    from roledrake.output.recording import save_recording
     out = Path(out)
     result_set = ResultSet(out)
     with result_set as staging:
         made = write_results(staging, scenario, results, q_table,
                              provenance, partial, series)
-        reference, label = None, ""
-        if reference_episodes > 0 and not partial:
-            from roledrake.evaluate import best_fixed_role
-            role, reference = best_fixed_role(scenario, reference_episodes)
-            label = (f"best fixed role, alpha_1 = {role:g} "
-                     f"({reference_episodes} installations)")
+        if partial:
+            reference, reference_label = None, ""
         made["learning_curve"] = plot_learning_curve(
-            results, staging / "learning_curve.png", reference, label)
+            results, staging / "learning_curve.png", reference,
+            reference_label)
         made["last_episode_plot"] = plot_episode(
             results[-1], staging / "last_episode.png", phase_starts(
                 TaskGeometry(scenario.task), results[-1].series["time"],

@@ -1,12 +1,12 @@
 """The self-contained HTML recording of an episode (``recording.html``).
 
 Meshcat's scene and animation (recorded by
-:class:`roledrake.visualization.RunVisualizer`, replayed in a loop) with an
-HTML overlay: a readout of time, alpha_1 and |f_h| taken from the recorded
+:class:`roledrake.output.visualization.RunVisualizer`, replayed in a loop)
+with an HTML overlay: a readout of time, alpha_1 and |f_h| taken from the recorded
 samples at the animation's own time on every frame, so that it is right
 while playing, looping, after a seek or a drag of Meshcat's time slider;
 and a legend naming each colour of the scene
-(:data:`roledrake.visualization.LEGEND`).
+(:data:`roledrake.output.visualization.LEGEND`).
 """
 
 from __future__ import annotations
@@ -17,8 +17,8 @@ from pathlib import Path
 
 from pydrake.geometry import Meshcat, Rgba
 
-from roledrake.io import atomic_write_text
-from roledrake.visualization import LEGEND
+from roledrake.output.io import atomic_write_text
+from roledrake.output.visualization import LEGEND
 
 
 def css_colour(colour: Rgba) -> str:
@@ -109,7 +109,7 @@ def overlay_html(samples) -> str:
 def save_recording(meshcat: Meshcat, path: Path, samples=()) -> Path:
     """Writes Meshcat's scene and published animation as one HTML file,
     with the overlay (readout and legend) when ``samples``
-    (:attr:`roledrake.visualization.RoleVisualizer.samples`) are given.
+    (:attr:`roledrake.output.visualization.RoleVisualizer.samples`) are given.
 
     The file is written to a temporary name and renamed, so an existing
     file at ``path`` is replaced whole or not at all.

@@ -3,7 +3,8 @@ and the recording of an episode.
 
 Meshcat is bound to localhost on a free port (never all interfaces). An
 episode recorded with :meth:`RunVisualizer.start_recording` becomes a
-self-contained HTML file with :func:`roledrake.recording.save_recording`;
+self-contained HTML file with
+:func:`roledrake.output.recording.save_recording`;
 :data:`LEGEND` names the colours drawn here.
 """
 

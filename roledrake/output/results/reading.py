@@ -18,12 +18,12 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 
 from roledrake.config import Scenario, load_scenario
-from roledrake.io import (MANIFEST, ResultFileError, check_listed,
-                          read_manifest)
-from roledrake.results.episode import (EPISODE_COLUMNS, EPISODE_FIELDS,
-                                       SUMMARY_FIELDS, EpisodeResult, column)
-from roledrake.results.writing import (POLICY_FORMAT, VECTOR_SERIES,
-                                       series_columns)
+from roledrake.output.io import (MANIFEST, ResultFileError, check_listed,
+                                 read_manifest)
+from roledrake.output.results.episode import (EPISODE_COLUMNS, EPISODE_FIELDS,
+                                              SUMMARY_FIELDS, EpisodeResult, column)
+from roledrake.output.results.writing import (POLICY_FORMAT, VECTOR_SERIES,
+                                              series_columns)
 
 
 
@@ -234,8 +234,8 @@ def policy_shape(scenario: Scenario) -> Optional[typing.Tuple[int, int]]:
     allocators, states x role moves for ``role_learner``, (0, 0) for the
     built-ins that learn nothing; None for a user's allocator (which
     checks it itself)."""
-    from roledrake.checkpoint import q_table_shape
-    from roledrake.config import FEATURE_NAMES, AllocatorKind, allocator_kind
+    from roledrake.config import (FEATURE_NAMES, AllocatorKind, allocator_kind,
+                                  q_table_shape)
     shape = q_table_shape(scenario)
     kind = allocator_kind(scenario)
     if shape is not None or kind not in AllocatorKind.values():

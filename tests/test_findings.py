@@ -5,8 +5,8 @@ import pytest
 
 from roledrake.trajectories import minimum_jerk_profile
 from roledrake.config import load_scenario
-from roledrake.validation import (Row, _isometric_force, _onset, _profile_shape,
-                                  markdown)
+from roledrake.experiments.findings import (Row, _isometric_force, _onset,
+                                            _profile_shape, markdown)
 
 
 def test_profile_shape_of_an_ideal_minimum_jerk_movement():

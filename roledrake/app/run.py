@@ -11,11 +11,12 @@ from typing import Callable, Dict, List, Optional, Sequence
 
 import numpy as np
 
-from roledrake.checkpoint import RunState, run_state, save_checkpoint
+from roledrake.app.checkpoint import RunState, run_state, save_checkpoint
+from roledrake.app.evaluate import best_fixed_role
 from roledrake.config import Scenario
 from roledrake.guard import Terminated, interruption
-from roledrake.provenance import now, provenance
-from roledrake.results import EpisodeResult, write_run_set
+from roledrake.output.provenance import now, provenance
+from roledrake.output.results import EpisodeResult, write_run_set
 from roledrake.runner import EpisodeRunner
 
 
@@ -56,7 +57,7 @@ def run(scenario: Scenario, out: Path, *, meshcat=None,
             ``visualization.record_episode`` is recorded to
             recording.html when given (and recording is enabled).
         checkpoint: a file to save the run's state to after every episode
-            (:mod:`roledrake.checkpoint`).
+            (:mod:`roledrake.app.checkpoint`).
         on_episode: called with each episode's figures as it ends.
         resume: a saved state to continue (its episodes come first).
         series: write series.csv.gz (None: when it is small enough).
@@ -91,10 +92,15 @@ def run(scenario: Scenario, out: Path, *, meshcat=None,
             raise
         stopped_by = interruption(signal_error)
     recorded = scenario.visualization.record_episode % scenario.episodes
+    reference, label = None, ""
+    if reference_episodes > 0 and not stopped_by:
+        role, reference = best_fixed_role(scenario, reference_episodes)
+        label = (f"best fixed role, alpha_1 = {role:g} "
+                 f"({reference_episodes} installations)")
     files, removed = write_run_set(
         out, scenario, results, runner.q_table,
         provenance(started_at, argv), bool(stopped_by), series,
-        reference_episodes,
+        reference, label,
         meshcat if meshcat is not None and recorded < len(results) else None,
         runner.system.visualizer)
     return RunOutcome(results, runner.q_table, files, removed,

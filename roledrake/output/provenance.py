@@ -1,8 +1,11 @@
-"""Where a result came from: versions, commit, command line, times, CPUs."""
+"""Where a result came from: versions, commit, command line, times, CPUs,
+and the fingerprint of the code that made it."""
 
 from __future__ import annotations
 
 import datetime
+import functools
+import hashlib
 import importlib.metadata
 import os
 import platform
@@ -11,7 +14,8 @@ import sys
 from pathlib import Path
 from typing import Dict, Optional, Sequence
 
-PACKAGE_DIR = Path(__file__).resolve().parent
+# The installed roledrake package.
+PACKAGE_DIR = Path(__file__).resolve().parent.parent
 
 
 def version(distribution: str) -> Optional[str]:
@@ -20,6 +24,24 @@ def version(distribution: str) -> Optional[str]:
         return importlib.metadata.version(distribution)
     except importlib.metadata.PackageNotFoundError:
         return None
+
+
+def tree_digest(folder: Path, salt: str = "") -> str:
+    """SHA-256 of ``salt`` and of every Python file and model under
+    ``folder`` (their relative paths and bytes)."""
+    digest = hashlib.sha256(salt.encode())
+    for path in sorted(folder.rglob("*")):
+        if path.suffix in (".py", ".urdf", ".sdf", ".xml") and path.is_file():
+            digest.update(str(path.relative_to(folder)).encode())
+            digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+@functools.lru_cache(maxsize=1)
+def code_fingerprint() -> str:
+    """The :func:`tree_digest` of the installed package, salted with
+    Drake's version."""
+    return tree_digest(PACKAGE_DIR, str(version("drake")))
 
 
 def git_commit(folder: Path = PACKAGE_DIR) -> Optional[str]:

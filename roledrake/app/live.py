@@ -5,8 +5,8 @@ through Meshcat: :mod:`roledrake.systems.intent`); the rest of the loop is
 the one ``roledrake run`` simulates, on one diagram, at real time. The
 chosen allocator learns across the trials; after each trial the session's
 trials are written as the run folder ``roledrake run`` writes
-(:func:`roledrake.results.write_run_set`), with the live operator named in
-the provenance. ``docs/guide/live.md`` describes the mapping and the keys.
+(:func:`roledrake.output.results.write_run_set`), with the live operator
+named in the provenance. ``docs/guide/live.md`` describes the mapping and the keys.
 """
 
 from __future__ import annotations
@@ -130,13 +130,13 @@ def live_session(scenario: Scenario, options: LiveOptions,
         LiveRefused: the machine simulates the loop at less than
             :data:`MIN_REALTIME_RATE` of real time.
     """
-    from roledrake.provenance import now, provenance
-    from roledrake.results import write_run_set
+    from roledrake.output.provenance import now, provenance
+    from roledrake.output.results import write_run_set
     from roledrake.runner import EpisodeRunner
     from roledrake.systems.intent import LiveInput
     from roledrake.systems.metrics import TOTAL_NAMES
     from roledrake.task import TaskGeometry
-    from roledrake.visualization import start_meshcat
+    from roledrake.output.visualization import start_meshcat
 
     started_at = now()
     meshcat = start_meshcat(options.verbose)

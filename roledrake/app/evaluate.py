@@ -18,12 +18,12 @@ import numpy as np
 
 from roledrake.config import (LearningMode, Scenario, dump_scenario,
                               load_scenario)
-from roledrake.io import ResultSet, atomic_write_text, check_writable
+from roledrake.output.io import ResultSet, atomic_write_text, check_writable
 from roledrake.partial import PartialStore
-from roledrake.progress import Progress
-from roledrake.results import (EPISODE_COLUMNS, EPISODE_FIELDS, RunResult,
-                               SavedRun, load)
-from roledrake.stats import bootstrap_ci
+from roledrake.output.progress import Progress
+from roledrake.output.results import (EPISODE_COLUMNS, EPISODE_FIELDS,
+                                      RunResult, SavedRun, load)
+from roledrake.experiments.stats import bootstrap_ci
 from roledrake.sweep import run_sweep, worker_pool
 
 

@@ -11,7 +11,7 @@ from roledrake.guard import EXIT_FAILURE, describe, guarded, held_signals
 def _run() -> int:
     try:
         with held_signals():
-            from roledrake.cli import run_command
+            from roledrake.app.cli import run_command
     except BaseException as error:   # a signal or a failure at start-up
         # A partly initialised pydrake can abort the interpreter's teardown
         # (SIGABRT, seen when Ctrl-C came during its import): report and

@@ -10,11 +10,11 @@ import time
 from pathlib import Path
 from typing import List, Optional
 
-from roledrake.checkpoint import (claim_checkpoint, path_collision,
-                                  resolve_run)
+from roledrake.app.checkpoint import (claim_checkpoint, path_collision,
+                                      resolve_run)
 from roledrake.config import TASKS, dump_scenario, load_scenario
 from roledrake.guard import EXIT_FAILURE, guarded
-from roledrake.io import check_writable
+from roledrake.output.io import check_writable
 
 DESCRIPTION = """\
 roledrake: Q-learning role allocation for physical human-robot cooperation
@@ -280,7 +280,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _version() -> str:
-    from roledrake.provenance import version
+    from roledrake.output.provenance import version
     return f"roledrake {version('roledrake')} (drake {version('drake')})"
 
 
@@ -317,10 +317,10 @@ def _run_claimed(args) -> int:
         check_writable(args.checkpoint.parent, "checkpoint folder")
     check_writable(args.out, "output folder")
     # Imported here so that `roledrake config` and `--help` stay quick.
-    from roledrake.progress import Progress
-    from roledrake.results import run_summary, summary_lines
-    from roledrake.runs import run
-    from roledrake.visualization import start_meshcat
+    from roledrake.output.progress import Progress
+    from roledrake.output.results import run_summary, summary_lines
+    from roledrake.app.run import run
+    from roledrake.output.visualization import start_meshcat
 
     meshcat = (start_meshcat(args.verbose) if scenario.visualization.record
                else None)
@@ -369,7 +369,7 @@ def _run_claimed(args) -> int:
 
 
 def _show(args) -> int:
-    from roledrake.results import read_summary, summary_lines
+    from roledrake.output.results import read_summary, summary_lines
     summary = read_summary(args.run_dir)   # checked: one line if bad
     for line in summary_lines(summary):
         print(line)
@@ -390,7 +390,7 @@ def _evaluate(args) -> int:
     if out.is_dir():
         raise UsageError(f"--out {str(out)!r} is a folder; give the file "
                          f"to write, e.g. {str(out / 'evaluation.csv')!r}")
-    from roledrake.evaluate import evaluate_command
+    from roledrake.app.evaluate import evaluate_command
     return evaluate_command(args.run_dir, args.seeds, args.episodes,
                             args.workers, args.out, args.resume, args.argv)
 
@@ -404,7 +404,7 @@ def _live(args) -> int:
         raise UsageError(f"--trials must be at least 1 (got {args.trials})")
     scenario = load_scenario(args.config, args.overrides, task=args.task)
     check_writable(args.out, "output folder")
-    from roledrake.live import LiveOptions, live_session
+    from roledrake.app.live import LiveOptions, live_session
     return live_session(scenario, LiveOptions(
         source=args.source, mode=args.mode, out=args.out,
         realtime_rate=args.realtime_rate, trials=args.trials,

@@ -21,9 +21,9 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 
 from roledrake.config import load_scenario
-from roledrake.results import EpisodeResult
+from roledrake.output.results import EpisodeResult
 from roledrake.runner import EpisodeRunner
-from roledrake.stats import bootstrap_ci, geometric_mean_ci
+from roledrake.experiments.stats import bootstrap_ci, geometric_mean_ci
 from roledrake.systems.operator_noise import PhysiologicalForce
 from roledrake.trajectories import minimum_jerk_profile
 

@@ -16,9 +16,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.ticker import MaxNLocator, ScalarFormatter  # noqa: E402
 import numpy as np  # noqa: E402
 
-from roledrake.io import atomic_write_bytes  # noqa: E402
-from roledrake.results import (EpisodeResult,  # noqa: E402
-                               comparison_window)
+from roledrake.output.io import atomic_write_bytes  # noqa: E402
+from roledrake.output.results.episode import (  # noqa: E402
+                                              EpisodeResult, comparison_window)
 
 
 def _save(figure, path: Path) -> Path:
@@ -53,7 +53,7 @@ def plot_learning_curve(results: Sequence[EpisodeResult], path: Path,
     """OES, THF (N s), TJerk (m/s^2) and completion time per episode (the
     paper's Figs. 8 and 9, with the force and jerk terms OES weighs);
     lower is better in every panel. The first and last windows the run's
-    summary compares (:func:`roledrake.results.comparison_window`) are
+    summary compares (:func:`roledrake.output.results.comparison_window`) are
     shaded.
 
     Args:

@@ -15,7 +15,7 @@ File layout (format version 1; all integers little-endian)::
     28+m    q     Q-table, float64 little-endian, row-major
     28+m+q  32    SHA-256 of every byte before it
 
-:func:`save_checkpoint` writes it atomically (:mod:`roledrake.io`: a
+:func:`save_checkpoint` writes it atomically (:mod:`roledrake.output.io`: a
 temporary file beside it, fsync, rename, fsync of the folder), so a process
 killed mid-write leaves the previous checkpoint intact. :func:`load_checkpoint`
 refuses an empty, truncated, overlong, bit-flipped, foreign, wrong-version or
@@ -39,13 +39,12 @@ from typing import Dict, Iterator, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from roledrake.config import (TASKS, ActionForm, AllocatorKind, ConfigError,
-                              Scenario, allocator_kind, dump_scenario,
-                              load_scenario,
-                              load_scenario_text, scenario_fields)
+from roledrake.config import (TASKS, ConfigError, Scenario, dump_scenario,
+                              load_scenario, load_scenario_text,
+                              q_table_shape, scenario_fields)
 from roledrake.config.validation import MAX_Q_ENTRIES
-from roledrake.io import atomic_write_bytes
-from roledrake.results import EpisodeResult
+from roledrake.output.io import atomic_write_bytes
+from roledrake.output.results import EpisodeResult
 
 MAGIC = b"RDCKPT\r\n"
 FORMAT_VERSION = 1
@@ -75,26 +74,6 @@ class RunState:
         """The episodes done, without time series."""
         return [EpisodeResult(**summary, series={})
                 for summary in self.results]
-
-
-def q_table_shape(scenario: Scenario) -> Optional[Tuple[int, int]]:
-    """(fuzzy states, actions) of the scenario's Q-table, for the tabular
-    allocators (the phase schedule holds one, unused): sets_per_signal to
-    the power of the fuzzy signals, one per ``*_range`` field of
-    ``scenario.fuzzy``; None for any other allocator (which checks the
-    shape itself when given the state)."""
-    if allocator_kind(scenario) not in (AllocatorKind.Q_LEARNING,
-                                        AllocatorKind.FUZZY_Q,
-                                        AllocatorKind.SCHEDULE):
-        return None
-    signals = sum(field.name.endswith("_range")
-                  for field in dataclasses.fields(scenario.fuzzy))
-    states = scenario.fuzzy.sets_per_signal ** signals
-    if (allocator_kind(scenario) == AllocatorKind.Q_LEARNING
-            and scenario.learning.action_form == ActionForm.DELTA):
-        # One row per fuzzy state and current role; three moves.
-        return (states * len(scenario.learning.actions), 3)
-    return (states, len(scenario.learning.actions))
 
 
 def encode(state: RunState) -> bytes:

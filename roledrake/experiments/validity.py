@@ -31,10 +31,10 @@ import numpy as np
 
 from roledrake.config import (FEATURE_NAMES, FilterKind, Scenario,
                               load_scenario)
-from roledrake.results import EpisodeResult
+from roledrake.output.results import EpisodeResult
 from roledrake.runner import EpisodeRunner
-from roledrake.stats import (Estimate, bootstrap_ci, mean_ci,
-                             ratio_of_means_ci)
+from roledrake.experiments.stats import (Estimate, bootstrap_ci, mean_ci,
+                                         ratio_of_means_ci)
 from roledrake.systems.fuzzy import FuzzyStateEncoder
 from roledrake.systems.human import felt_admittance
 from roledrake.systems.sensing import filter_denominator

@@ -1,28 +1,24 @@
-"""The hardening battery (issue 13): bad inputs and faults, each of which
-must end in one line on stderr that names the field or file, exit status 2,
-no traceback, and no saved data lost (the checkpoints, configs and results
-made beforehand keep their bytes and still load).
+"""Bad inputs and faults, each of which must end in one line on stderr that
+names the field or file, exit status 2, no traceback, and no saved data
+lost (the checkpoints, configs and results made beforehand keep their
+bytes and still load). Signals are in ``test_signals.py``.
 
-``ISSUE_CASES`` are the cases the issue lists, ``OWN_CASES`` more of the
-same classes; the property tests feed generated text and overrides. Print
-the counts for ``docs/guide/reliability.md`` with::
+``ISSUE_CASES`` are the cases first listed, ``OWN_CASES`` more of the same
+classes; the property tests feed generated text and overrides, and count
+the valid and refused ones as Hypothesis events::
 
-    python -m pytest -s tests/test_hardening.py
+    python -m pytest tests/test_bad_input.py --hypothesis-show-statistics
 """
 
 import errno
 import hashlib
 import json
 import os
-import signal
 import struct
-import subprocess
-import sys
-import time
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from roledrake.app.checkpoint import claim_checkpoint, load_checkpoint
@@ -33,8 +29,6 @@ QUICK = ["--task", "one_dof", "--no-record", "--quiet", "--episodes", "1",
 ARM = Path(__file__).parent / "data" / "ur_like_description"
 UR_CONFIG = str(ARM / "config" / "ur_like.yaml")
 UR_URDF = str(ARM / "urdf" / "ur_like.urdf")
-TALLY = {"tried": 0, "one line": 0, "accepted": 0, "crashed": 0,
-         "data lost": 0}
 
 
 def _reseal(data: bytes, edit) -> bytes:
@@ -322,19 +316,14 @@ CASES = ([("issue", *pair) for pair in _pairs(ISSUE_CASES)]
 
 
 def _check_one_line(code, captured, problem, before, d):
-    """The promise, tallied: exit 2, one line naming ``problem``, nothing
-    saved changed."""
-    TALLY["tried"] += 1
+    """The promise: exit 2, one line naming ``problem``, no traceback,
+    nothing saved changed."""
     lines = captured.err.strip().splitlines()
     crashed = "Traceback" in captured.err + captured.out
-    TALLY["crashed"] += crashed
-    lost = _snapshot(d) != before
-    TALLY["data lost"] += lost
     ok = (code == 2 and len(lines) == 1 and not crashed
           and lines[0].startswith("roledrake: error: ")
           and problem in lines[0])
-    TALLY["one line"] += ok
-    assert not lost
+    assert _snapshot(d) == before
     assert ok, (code, captured.err[-2000:])
     load_checkpoint(d / "done.ckpt")
 
@@ -405,13 +394,12 @@ def test_any_config_text_is_accepted_or_one_line(d, capsys, data):
     path.write_bytes(data)
     code = main(["config", "--config", str(path)])
     captured = capsys.readouterr()
-    TALLY["tried"] += 1
     assert code in (0, 2) and "Traceback" not in captured.err
-    TALLY["accepted"] += code == 0   # valid: the defaults, or a value
+    # Valid: the defaults, or a value.
+    event("accepted" if code == 0 else "refused in one line")
     if code == 2:
         lines = captured.err.strip().splitlines()
         assert len(lines) == 1 and "generated.yaml" in lines[0], captured.err
-        TALLY["one line"] += 1
     path.unlink()
 
 
@@ -425,131 +413,8 @@ def test_any_config_text_is_accepted_or_one_line(d, capsys, data):
 def test_any_override_is_accepted_or_one_line(capsys, field, value):
     code = main(["config", "--set", f"{field}={value}"])
     captured = capsys.readouterr()
-    TALLY["tried"] += 1
     assert code in (0, 2) and "Traceback" not in captured.err
-    TALLY["accepted"] += code == 0
+    event("accepted" if code == 0 else "refused in one line")
     if code == 2:
         lines = captured.err.strip().splitlines()
         assert len(lines) == 1, captured.err
-        TALLY["one line"] += 1
-
-
-def _start(d, *argv):
-    return subprocess.Popen(
-        [sys.executable, "-m", "roledrake", *argv],
-        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-        cwd=d)
-
-
-def _wait_for_library(process, name, timeout=60.0):
-    """Waits until ``process`` has mapped a shared library whose path holds
-    ``name``: a point of start-up that does not depend on the machine's
-    speed (a fixed delay can land inside Python's own initialisation,
-    which no program can guard)."""
-    maps = Path(f"/proc/{process.pid}/maps")
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if name in maps.read_text():
-            return
-        time.sleep(0.002)
-    raise AssertionError(f"{name} was never loaded")
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("moment", ["numpy", "libdrake", 0.35, 0.5])
-def test_ctrl_c_during_start_up_is_one_line(d, moment):
-    """Ctrl-C while the imports run (numpy, then Drake's library loading)
-    and shortly after."""
-    process = _start(d, "run", *QUICK, "--out", str(d / "startup"))
-    if isinstance(moment, str):
-        _wait_for_library(process, moment)
-    else:
-        _wait_for_library(process, "numpy")
-        time.sleep(moment)
-    process.send_signal(signal.SIGINT)
-    _, err = process.communicate(timeout=60)
-    _check_signal(process.returncode, err, "interrupted", d)
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("signum, word", [(signal.SIGTERM, "terminated"),
-                                          (signal.SIGINT, "interrupted")])
-def test_a_signal_mid_run_is_one_line_and_keeps_the_checkpoint(
-        d, signum, word):
-    checkpoint = d / f"signal{int(signum)}.ckpt"
-    process = _start(d, "run", *QUICK, "--episodes", "40", "--checkpoint",
-                     str(checkpoint), "--out", str(d / f"s{int(signum)}"))
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline:
-        time.sleep(0.05)
-        try:
-            if load_checkpoint(checkpoint).episodes_done >= 1:
-                break
-        except Exception:
-            continue   # not written yet
-    process.send_signal(signum)
-    _, err = process.communicate(timeout=60)
-    _check_signal(process.returncode, err, word, d)
-    done = load_checkpoint(checkpoint).episodes_done
-    assert 1 <= done < 40
-
-
-def _children(pid):
-    """The pids of the processes whose parent is ``pid``."""
-    children = []
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        try:
-            fields = stat.read_text().rsplit(")", 1)[1].split()
-        except OSError:
-            continue   # ended meanwhile
-        if int(fields[1]) == pid:
-            children.append(int(stat.parent.name))
-    return children
-
-
-@pytest.mark.slow
-def test_sigterm_stops_a_reproductions_running_workers(d):
-    """The default reproduction's first runs take minutes; SIGTERM mid-run
-    cancels what has not started and kills the running workers instead of
-    waiting for them (it waited 200 s before)."""
-    process = _start(d, "reproduce", "--workers", "2", "--out",
-                     str(d / "reproduction"))
-    deadline = time.monotonic() + 120
-    workers = []
-    while len(workers) < 2 and time.monotonic() < deadline:
-        time.sleep(0.1)
-        workers = _children(process.pid)
-    assert len(workers) == 2, workers
-    time.sleep(1.0)   # the workers are running their first runs
-    sent = time.monotonic()
-    process.send_signal(signal.SIGTERM)
-    _, err = process.communicate(timeout=60)
-    _check_signal(process.returncode, err, "terminated", d)
-    # A hang guard, not a speed target: the runs under way last minutes.
-    assert time.monotonic() - sent < 30
-    for pid in workers:
-        assert not Path(f"/proc/{pid}").exists() or "Z" in Path(
-            f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
-
-
-def _check_signal(code, err, word, d):
-    TALLY["tried"] += 1
-    lines = err.strip().splitlines()
-    ok = (code == 2 and len(lines) == 1 and word in lines[0]
-          and "Traceback" not in err)
-    TALLY["one line"] += ok
-    TALLY["crashed"] += "Traceback" in err
-    assert ok, (code, err[-2000:])
-    load_checkpoint(d / "done.ckpt")
-
-
-def test_zz_print_the_counts():
-    """Runs last (file order): the figures of docs/guide/reliability.md."""
-    print(f"\nhardening battery: {len(CASES)} table cases "
-          f"({len(ISSUE_CASES) // 2} from the issue, {len(OWN_CASES) // 2} "
-          f"more) + generated ones; tried {TALLY['tried']}, refused with "
-          f"one line {TALLY['one line']}, accepted as valid (generated "
-          f"only) {TALLY['accepted']}, crashed: {TALLY['crashed']}, "
-          f"data lost: {TALLY['data lost']}")
-    assert TALLY["crashed"] == 0 and TALLY["data lost"] == 0
-    assert TALLY["one line"] + TALLY["accepted"] == TALLY["tried"]

@@ -28,7 +28,9 @@ from pathlib import Path
 
 import pytest
 
-from roledrake.experiments.readings import PREVIOUS_READINGS
+from roledrake.config import dump_scenario, load_scenario
+from roledrake.experiments.readings import (PREVIOUS_READINGS,
+                                           PREVIOUS_READINGS_FILE)
 from roledrake.output.results import EPISODE_COLUMNS, column
 
 BEFORE = Path(__file__).parent / "data" / "before_move"
@@ -58,6 +60,14 @@ def test_the_stored_columns_are_found_under_their_new_names():
     assert set(renamed.values()) <= set(EPISODE_COLUMNS)
 
 
+@pytest.mark.parametrize("task", ["one_dof", "arm"])
+def test_the_overlay_file_and_its_overrides_are_one_scenario(task):
+    from_file = load_scenario(PREVIOUS_READINGS_FILE, task=task)
+    assert dump_scenario(from_file) == dump_scenario(
+        load_scenario(task=task, overrides=PREVIOUS_READINGS))
+    assert dump_scenario(from_file) != dump_scenario(load_scenario(task=task))
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("task, episodes, before", [
     ("one_dof", 3, "one_dof_3_episodes.csv"),
@@ -65,11 +75,11 @@ def test_the_stored_columns_are_found_under_their_new_names():
 ])
 def test_previous_readings_write_the_old_episodes_csv(
         tmp_path, task, episodes, before):
-    overrides = [arg for item in PREVIOUS_READINGS for arg in ("--set", item)]
     subprocess.run(
-        [sys.executable, "-m", "roledrake.app.cli", "run", "--task", task,
+        [sys.executable, "-m", "roledrake", "run", "--task", task,
+         "--config", str(PREVIOUS_READINGS_FILE),
          "--episodes", str(episodes), "--seed", "0", "--no-record",
-         "--quiet", "--out", str(tmp_path), *overrides],
+         "--quiet", "--out", str(tmp_path)],
         check=True, capture_output=True)
     old = (BEFORE / before).read_text()
     names = old.splitlines()[0].split(",")

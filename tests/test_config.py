@@ -33,6 +33,20 @@ def test_yaml_file_and_overrides(tmp_path):
     assert scenario.learning.actions == [0.2, 1.0]
 
 
+@pytest.mark.parametrize("task, kind", [("one_dof", OneDofTaskConfig),
+                                        ("arm", ArmTaskConfig)])
+def test_an_untagged_task_section_keeps_the_chosen_task(tmp_path, task,
+                                                        kind):
+    path = tmp_path / "partial.yaml"
+    path.write_text("task:\n  settle_time: 0.25\n")
+    scenario = load_scenario(path, task=task)
+    assert isinstance(scenario.task, kind)
+    assert scenario.task.settle_time == 0.25
+    defaults = load_scenario(task=task)
+    defaults.task.settle_time = 0.25
+    assert dump_scenario(scenario) == dump_scenario(defaults)
+
+
 def test_dump_round_trips(tmp_path):
     scenario = load_scenario(task="one_dof", overrides=["seed=7"])
     path = tmp_path / "dump.yaml"

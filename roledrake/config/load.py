@@ -19,6 +19,7 @@ from roledrake.config.schema import (TASKS, ConfigError, Scenario,
                                      default_scenario)
 from roledrake.config.validation import validate
 
+_UNTAGGED_MAPPING = yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG
 _FIELD_PATH = re.compile(r"[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*")
 
 
@@ -39,6 +40,22 @@ def _override_yaml(key: str, value: str, scenario: Scenario) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _task_tagged(data: str, defaults: Scenario) -> str:
+    """``data`` with an untagged ``task:`` mapping tagged as the task of
+    ``defaults``: the typed loader reads an untagged one as the first task
+    type (the arm) whatever the defaults, so ``--task one_dof`` with a file
+    setting ``task.settle_time`` would silently become an arm scenario."""
+    root = yaml.compose(data, Loader=TagTolerantLoader)
+    if not isinstance(root, yaml.MappingNode):
+        return data
+    for key, value in root.value:
+        if (key.value == "task" and isinstance(value, yaml.MappingNode)
+                and value.tag == _UNTAGGED_MAPPING):
+            value.tag = f"!{type(defaults.task).__name__}"
+            return yaml.serialize(root)
+    return data
+
+
 def _load(data: str, defaults: Scenario, origin: str,
           empty_ok: bool = True) -> Scenario:
     if read_document(data, defaults, origin) is None:
@@ -49,7 +66,9 @@ def _load(data: str, defaults: Scenario, origin: str,
                 f"write '{{}}' to mean them")
         return copy.deepcopy(defaults)  # empty text changes nothing
     try:
-        return yaml_load_typed(schema=Scenario, data=data, defaults=defaults)
+        return yaml_load_typed(schema=Scenario,
+                               data=_task_tagged(data, defaults),
+                               defaults=defaults)
     except Exception as error:  # yaml_load_typed raises several types.
         located = _locate_error(data, defaults)
         raise ConfigError(f"{origin}: {located or _one_line(error)}"

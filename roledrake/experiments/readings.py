@@ -1,34 +1,32 @@
-"""The readings roledrake made before issue 10, as config overrides.
-
-``load_scenario(overrides=PREVIOUS_READINGS)``, or ``roledrake run`` with
-each entry as a ``--set``, regenerates the results of the earlier bench
-(``tests/test_behaviour_unchanged.py``):
-
-* :data:`PREVIOUS_SIGNAL_PATH`: the controller reads the true force
-  unfiltered, OES and the reward use the per-tick sums, the position
-  feature is the distance from the start, and the features' ranges are the
-  old ones (``docs/reference/readings.md``, decisions 3, 5 and 9);
-* :data:`PREVIOUS_OPERATOR`: white force noise per tick, no impedance
-  adaptation, a fixed pace (``docs/reference/operator.md``);
-* :data:`PREVIOUS_END`: the episode ends on the panel's arrival at the
-  target, not once it has settled there.
+"""The readings roledrake made before its current defaults:
+``previous_readings.yaml`` beside this module, a partial scenario that
+``roledrake run --config`` reads as it is, and :data:`PREVIOUS_READINGS`,
+the same as ``--set`` overrides (``field.sub=value``) for composing with
+other overrides. ``tests/test_behaviour_unchanged.py`` regenerates the
+earlier bench's results with them.
 """
 
-PREVIOUS_SIGNAL_PATH = (
-    "sensing.sensor=ideal",
-    "sensing.filter=none",
-    "metrics.form=sum",
-    "fuzzy.position_feature=distance_from_start",
-    "fuzzy.position_range=[0.0, 1.5]",
-    "fuzzy.force_range=[0.0, 60.0]",
-    "fuzzy.force_rate_range=[-200.0, 200.0]",
-    "fuzzy.acceleration_range=[0.0, 1.5]",
-)
-PREVIOUS_OPERATOR = (
-    "operator.noise_model=white_per_tick",
-    "operator.impedance_adaptation=false",
-    "operator.pace_adaptation=false",
-)
-# The episode ended on the panel's arrival at the target.
-PREVIOUS_END = ("task.settle_time=0",)
-PREVIOUS_READINGS = PREVIOUS_SIGNAL_PATH + PREVIOUS_OPERATOR + PREVIOUS_END
+import json
+from pathlib import Path
+from typing import Tuple
+
+import yaml
+
+#: The overlay file.
+PREVIOUS_READINGS_FILE = Path(__file__).with_name("previous_readings.yaml")
+
+
+def overlay_overrides(path: Path) -> Tuple[str, ...]:
+    """The leaves of the partial scenario at ``path`` as overrides, in the
+    file's order."""
+    def leaves(data, prefix=""):
+        for key, value in data.items():
+            if isinstance(value, dict):
+                yield from leaves(value, f"{prefix}{key}.")
+            else:
+                text = value if isinstance(value, str) else json.dumps(value)
+                yield f"{prefix}{key}={text}"
+    return tuple(leaves(yaml.safe_load(path.read_text())))
+
+
+PREVIOUS_READINGS = overlay_overrides(PREVIOUS_READINGS_FILE)

@@ -18,14 +18,14 @@ import itertools
 import time
 
 from roledrake.config import PAPER_ACTIONS, dump_scenario, load_scenario
-from roledrake.experiments.branching import run_schedules, schedule_mode
+from roledrake.experiments.branching import run_schedules, schedule_allocator
 from roledrake.sweep import run_sweep, worker_pool
 
 
 def _scenario(task: str, seed: int, schedule):
     return load_scenario(task=task, overrides=[
         f"seed={seed}", "episodes=1", "visualization.record=false",
-        *schedule_mode(schedule)])
+        *schedule_allocator(schedule)])
 
 
 def main(argv=None) -> None:

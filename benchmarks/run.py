@@ -433,7 +433,7 @@ LEARNING_RUN_TARGET = 60.0
 ABLATIONS = {
     "learner": ("the learner (allocator, features, fuzzy encoder at the "
                 "learning period): (b) less (b) with the role fixed",
-                ("learning.mode=fixed",)),
+                ("allocator.kind=fixed",)),
     "sensing": ("the force-sensing chain (F/T sensor model, low-pass): (b) "
                 "less (b) with an ideal sensor and no filter",
                 ("sensing.sensor=ideal", "sensing.filter=none")),

@@ -121,8 +121,8 @@ class EpisodeRunner:
         meshcat: optional Meshcat to draw and record into.
         q_table: optional learned state to start from (the Q-table of the
             tabular allocators, shape (states, actions); for example a
-            learned one, evaluated with ``mode: frozen``). Allocators that
-            learn nothing take only an empty array.
+            learned one, evaluated with ``learning.frozen: true``).
+            Allocators that learn nothing take only an empty array.
         systems: optional classes of the 1 kHz systems (see
             :func:`~roledrake.diagram.make_diagram`).
         live: a person's input in place of the operator's plan (see

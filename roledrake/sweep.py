@@ -77,7 +77,7 @@ def run_scenario(scenario_yaml: str, keep_series: int = 0,
         scenario_yaml: the scenario.
         keep_series: return the time series of this many final episodes.
         q_table: optional starting Q-table (e.g. a learned one to evaluate
-            with ``learning.mode: frozen``).
+            with ``learning.frozen: true``).
         learning_log: return every episode's fuzzy features and alpha_1
             at every learning step (``RunResult.learning_log``); only for
             an allocator that reads the features.
@@ -96,7 +96,7 @@ def run_scenario(scenario_yaml: str, keep_series: int = 0,
         if signals is None:
             raise ValueError(
                 "learning_log: the scenario's allocator reads no fuzzy "
-                f"features (learning.mode={scenario.learning.mode})")
+                f"features (allocator.kind={scenario.allocator.kind})")
         log = []
 
         def progress(result: EpisodeResult) -> None:

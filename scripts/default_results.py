@@ -18,7 +18,7 @@ from roledrake.output.results import learning_summary
 from roledrake.runner import EpisodeRunner
 from roledrake.sweep import worker_pool
 
-FIXED = ["learning.mode=fixed", "learning.fixed_role=0.4"]
+FIXED = ["allocator.kind=fixed", "learning.fixed_role=0.4"]
 NO_RECORD = ["visualization.record=false"]
 
 # name -> (task, overrides)

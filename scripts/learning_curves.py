@@ -4,8 +4,8 @@ training installation, beside the same allocator with learning off.
 The default bench preset's chain (8 training operators, 2 per stratum, x
 seed 0 x 3 installations = 24 installations; roledrake/experiments/
 bench.py) runs once with learning on, the learned state carried from run
-to run as on the bench, and once with learning off (``learning.mode:
-frozen`` from the initial state). Both meet the same operators, seeds
+to run as on the bench, and once with learning off (``learning.frozen:
+true`` from the initial state). Both meet the same operators, seeds
 and installations, so each installation pairs the two. The table gives
 the mean OES of the first and of the last 6 installations, and the
 paired ratio on vs off over each (geometric mean, 95 % t interval of the
@@ -27,7 +27,7 @@ import matplotlib.ticker  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from roledrake.config import LearningMode, load_scenario  # noqa: E402
+from roledrake.config import load_scenario  # noqa: E402
 from roledrake.experiments.bench import (BENCH_PRESETS, Job,  # noqa: E402
                                          common_overrides, run_jobs,
                                          training_links)
@@ -47,8 +47,7 @@ def chains(preset, allocator: str):
     for learning in ("on", "off"):
         parent = None
         for index, (operator, seed) in enumerate(training_links(preset)):
-            mode = ([] if learning == "on"
-                    else [f"learning.mode={LearningMode.FROZEN}"])
+            mode = [] if learning == "on" else ["learning.frozen=true"]
             key = (allocator, learning, index)
             jobs[key] = Job(load_scenario(task=preset.task, overrides=[
                 *common_overrides(preset, ()), f"allocator.kind={allocator}",

@@ -3,8 +3,8 @@
 
 For each transition setting and seed: the paper's crisp Q-learner
 (``q_learning``, nominal operator) learns for ``--train`` installations
-under that setting, then its final Q-table runs greedy (``learning.mode:
-frozen``) for ``--eval`` installations of the same seed. Beside it, the
+under that setting, then its final Q-table runs greedy (``learning.frozen:
+true``) for ``--eval`` installations of the same seed. Beside it, the
 fixed role 0.2 runs ``--eval`` installations under the same setting, as a
 check that a fixed role is unchanged (its episodes.csv is compared byte for
 byte with the one under ``step``). Nothing is tuned: every other setting is
@@ -57,7 +57,7 @@ def learned(setting: str, seed: int, train: int, evaluate: int) -> dict:
     runner = EpisodeRunner(_scenario(setting, seed, train))
     curve = [r.oes for r in runner.run()]
     greedy = EpisodeRunner(_scenario(setting, seed, evaluate,
-                                     "learning.mode=frozen"),
+                                     "learning.frozen=true"),
                            q_table=runner.q_table).run()
     return {"oes": np.mean([r.oes for r in greedy]),
             "thf": np.mean([r.thf_integral for r in greedy]),
@@ -70,7 +70,7 @@ def fixed(setting: str, seed: int, evaluate: int):
     """(mean OES, episodes.csv) of fixed 0.2 under ``setting``."""
     results = EpisodeRunner(_scenario(
         setting, seed, evaluate, "allocator.kind=fixed",
-        "learning.mode=fixed", "learning.fixed_role=0.2")).run()
+        "learning.fixed_role=0.2")).run()
     return np.mean([r.oes for r in results]), episodes_csv(results)
 
 

@@ -84,8 +84,8 @@ def test_update_rules_differ_under_exploration(rule, expected):
     assert _alpha(allocator, context) == 1.0
 
 
-def test_frozen_mode_acts_greedily_without_learning():
-    allocator, context = _allocator(mode="frozen")
+def test_frozen_acts_greedily_without_learning():
+    allocator, context = _allocator(frozen=True)
     q = np.zeros((4, 6))
     q[1] = -1.0
     q[1, 4] = -0.1
@@ -96,12 +96,6 @@ def test_frozen_mode_acts_greedily_without_learning():
     step_discrete(allocator, context)
     np.testing.assert_array_equal(allocator.get_learned_state(context), q)
     assert _alpha(allocator, context) == 0.8
-
-
-def test_fixed_mode_holds_its_role():
-    allocator, context = _allocator(mode="fixed", fixed_role=0.6)
-    assert _alpha(allocator, context) == 0.6
-    assert allocator.GetUniquePeriodicDiscreteUpdateAttribute() is None
 
 
 def test_q_table_shape_is_checked():

@@ -131,14 +131,16 @@ def test_an_unknown_built_in_kind_is_refused_before_building():
         load_scenario(task="one_dof", overrides=["allocator.kind=qlearn"])
 
 
-def test_the_fixed_role_equals_the_inert_q_table_it_replaces():
-    """learning.mode fixed now builds a constant source without features,
-    encoder or Q-table: same figures as the tabular allocator held fixed."""
-    fixed = ["learning.mode=fixed", "learning.fixed_role=0.6", "episodes=2"]
-    plain = EpisodeRunner(load_scenario(task="one_dof",
-                                        overrides=[*SHORT, *fixed]))
+def test_the_fixed_role_equals_a_q_table_of_one_action():
+    """allocator.kind fixed builds a constant source without features,
+    encoder or Q-table: same figures as the tabular allocator whose only
+    action is that role."""
+    role = ["learning.fixed_role=0.6", "episodes=2", "learning.actions=[0.6]",
+            "learning.initial_role=0.6"]
+    plain = EpisodeRunner(load_scenario(task="one_dof", overrides=[
+        *SHORT, *role, "allocator.kind=fixed"]))
     tabular = EpisodeRunner(load_scenario(task="one_dof", overrides=[
-        *SHORT, *fixed, "allocator.kind=q_learning"]))
+        *SHORT, *role, "allocator.kind=q_learning"]))
     assert plain.system.encoder is None and plain.system.features is None
     assert not isinstance(plain.system.allocator, LearningAllocator)
     assert isinstance(tabular.system.allocator, LearningAllocator)
@@ -148,7 +150,7 @@ def test_the_fixed_role_equals_the_inert_q_table_it_replaces():
 
 def test_an_allocator_without_learned_state_checkpoints_and_resumes():
     scenario = load_scenario(task="one_dof", overrides=[
-        *SHORT, "learning.mode=fixed", "episodes=2"])
+        *SHORT, "allocator.kind=fixed", "episodes=2"])
     runner = EpisodeRunner(scenario)
     first = runner.run(episodes=1)
     state = decode(encode(run_state(scenario, first, runner.q_table)))

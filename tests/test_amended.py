@@ -46,7 +46,7 @@ def test_amended_runs_are_the_crisp_cells_with_every_change(name):
                     changed.learning.discount,
                     changed.learning.action_form) == (
                 "first_order", 0.5, 0.99, "delta")
-            assert plan.frozen(twin).scenario.learning.mode == "frozen"
+            assert plan.frozen(twin).scenario.learning.frozen
     assert not {cell.task for cell in plan.amended()} - set(plan.tasks())
 
 
@@ -114,13 +114,13 @@ def test_amended_rows_decide_on_the_amended_runs():
     specs = [plan.learn(cell) for cell in plan.cells("one_dof")]
     assert ex.claim_3(study, specs)[1].startswith(
         "refuted (rises at start: refuted;")
-    assert ex.claim_5(study, plan.cells("one_dof"), "crisp")[1].startswith(
-        "refuted (fixed better: alpha_1 in {0.1, 0.2, 0.4, 0.6, 0.8, 1})")
+    assert ex.claim_5(study, plan.cells("one_dof"),
+                      "q_learning")[1].startswith("refuted (fixed better: alpha_1 in {0.1, 0.2, 0.4, 0.6, 0.8, 1})")
     # Claim 5's fixed roles are the literal cells' runs (step transitions):
     # the amended cells have none of their own.
     assert not any(re.search("role_transition", o)
                    for spec in plan.stage_one() for o in spec.overrides
-                   if spec.scenario.learning.mode == "fixed")
+                   if spec.scenario.allocator.kind == "fixed")
 
 
 @pytest.mark.slow

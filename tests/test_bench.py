@@ -309,7 +309,7 @@ def test_a_chained_job_starts_from_its_parent_on_any_executor():
             "visualization.record=false", "episodes=2", *extra])
 
     jobs = {"train": Job(scenario("seed=0"), False),
-            "score": Job(scenario("seed=100", "learning.mode=frozen"), True,
+            "score": Job(scenario("seed=100", "learning.frozen=true"), True,
                          "train")}
     learned = run_scenario(dump_scenario(jobs["train"].scenario)).q_table
     expected = bench_run(dump_scenario(jobs["score"].scenario), learned,

@@ -5,14 +5,14 @@ import numpy as np
 import pytest
 
 from roledrake.config import dump_scenario, load_scenario
-from roledrake.experiments.branching import run_schedules, schedule_mode
+from roledrake.experiments.branching import run_schedules, schedule_allocator
 from roledrake.sweep import run_scenario
 
 
 def _scenario(task, schedule, *overrides):
     return load_scenario(task=task, overrides=[
         "seed=3", "episodes=1", "visualization.record=false",
-        *schedule_mode(schedule), *overrides])
+        *schedule_allocator(schedule), *overrides])
 
 
 @pytest.mark.slow
@@ -39,9 +39,9 @@ def test_each_schedule_gets_the_bits_of_its_own_run(task, schedules,
     assert runs.simulated < 0.9 * durations
 
 
-def test_it_refuses_another_mode_or_another_starting_role():
-    fixed = load_scenario(task="one_dof", overrides=["learning.mode=fixed"])
-    with pytest.raises(ValueError, match="learning.mode"):
+def test_it_refuses_another_allocator_or_another_starting_role():
+    fixed = load_scenario(task="one_dof", overrides=["allocator.kind=fixed"])
+    with pytest.raises(ValueError, match="allocator.kind"):
         run_schedules(dump_scenario(fixed), [(0.4, 0.4, 0.4)])
     scenario = dump_scenario(_scenario("one_dof", (0.4, 0.2, 0.1)))
     with pytest.raises(ValueError, match="learning.schedule"):

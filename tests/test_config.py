@@ -49,7 +49,7 @@ def test_dump_round_trips(tmp_path):
     ("learning.period=0.0105", "learning.period"),           # not k ticks
     ("fuzzy.force_range=[60.0, 0.0]", "fuzzy.force_range"),  # unordered
     ("learning.initial_role=0.3", "learning.initial_role"),
-    ("learning.mode=sometimes", "learning.mode"),
+    ("learning.frozen=sometimes", "learning.frozen"),
     ("episodes=0", "episodes"),
     ("task.start=[1.0, 2.0]", "task.start"),
     ("operator.feedback_delay=-0.1", "operator.feedback_delay"),
@@ -66,7 +66,7 @@ def test_a_schedule_role_outside_the_actions_range_is_refused():
                        r"insertion role .* \[0\.2, 0\.6\] \(got 0\.8\)"):
         load_scenario(task="one_dof", overrides=[
             "learning.actions=[0.2, 0.4, 0.6]", "learning.initial_role=0.4",
-            "learning.mode=schedule", "learning.schedule=[0.2, 0.6, 0.8]"])
+            "allocator.kind=schedule", "learning.schedule=[0.2, 0.6, 0.8]"])
 
 
 def test_unknown_key_in_a_file(tmp_path):
@@ -74,6 +74,25 @@ def test_unknown_key_in_a_file(tmp_path):
     path.write_text("admittance:\n  mas: 3.0\n")
     with pytest.raises(ConfigError, match="mas"):
         load_scenario(path)
+
+
+@pytest.mark.parametrize("key, value, new", [
+    ("mode", "fixed", "allocator.kind"), ("algorithm", "fuzzy", "fuzzy_q")])
+def test_a_removed_learning_field_is_refused_naming_its_successor(
+        tmp_path, key, value, new):
+    path = tmp_path / "old.yaml"
+    path.write_text(f"learning:\n  {key}: {value}\n")
+    for source in (["--config", str(path)],
+                   ["--set", f"learning.{key}={value}"]):
+        result = subprocess.run(
+            [sys.executable, "-m", "roledrake.app.cli", "run", *source,
+             "--out", str(tmp_path / "out")], capture_output=True, text=True)
+        assert result.returncode == 2
+        lines = result.stderr.strip().splitlines()
+        assert len(lines) == 1, result.stderr
+        assert f"learning.{key}: removed; choose the allocator with " \
+            "allocator.kind" in lines[0] and new in lines[0]
+        assert not (tmp_path / "out").exists()
 
 
 def test_cli_prints_one_line_and_no_traceback(tmp_path):

@@ -46,7 +46,9 @@ def valid_scenarios(draw):
     start = draw(_floats(-1.0, 1.0))
     entrance = start + draw(_floats(0.0, 1.5))
     target = entrance + draw(_floats(0.05, 0.5))
-    mode = draw(st.sampled_from(["learn", "frozen", "fixed", "schedule"]))
+    kind, frozen = draw(st.sampled_from([
+        ("q_learning", False), ("q_learning", True), ("fixed", False),
+        ("schedule", False)]))
     w1 = draw(_floats(0.0, 1.0))
 
     scenario = Scenario(task=OneDofTaskConfig())
@@ -102,7 +104,8 @@ def valid_scenarios(draw):
     learning.fixed_role = draw(st.sampled_from(actions))
     learning.schedule = draw(st.lists(st.sampled_from(actions), min_size=3,
                                       max_size=3))
-    learning.mode = mode
+    learning.frozen = frozen
+    scenario.allocator.kind = kind
     learning.period = period_ticks * h
     learning.learning_rate = draw(_floats(0.01, 1.0))
     learning.discount = draw(_floats(0.0, 1.0))
@@ -152,7 +155,7 @@ _NON_NEGATIVE = [
 _FRACTIONS = ["learning.discount", "learning.epsilon"]
 _CHOICES = ["operator.variant", "admittance.role_law",
             "admittance.literal_robot_force", "admittance.role_transition",
-            "learning.update_rule", "learning.exploration", "learning.mode",
+            "learning.update_rule", "learning.exploration",
             "learning.action_form", "metrics.jerk_signal"]
 
 MUTATIONS = {}
@@ -176,6 +179,8 @@ for _name in _CHOICES:
                                             st.sampled_from([None, 1]))),
                         _name)
 MUTATIONS.update({
+    "learning.frozen": (_constant(st.sampled_from([None, 1, "yes", 0.0])),
+                        "learning.frozen"),
     "seed": (_constant(st.one_of(st.integers(max_value=-1),
                                  st.sampled_from([1.5, "1", True]))),
              "seed"),
@@ -282,9 +287,9 @@ def invalid_scenarios(draw):
         # Keep the sum off 1 and w2 itself in [0, 1].
         value += -0.5 if value > 0.5 else 0.5
     if field == "learning.fixed_role":
-        scenario.learning.mode = "fixed"
+        scenario.allocator.kind = "fixed"
     if field == "learning.schedule":
-        scenario.learning.mode = "schedule"
+        scenario.allocator.kind = "schedule"
     _set(scenario, field, value)
     return scenario, expected
 

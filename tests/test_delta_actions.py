@@ -68,7 +68,7 @@ def test_delta_actions_move_one_step_at_most():
 
 
 def test_frozen_delta_actions_learn_nothing():
-    config = LearningConfig(action_form="delta", mode="frozen")
+    config = LearningConfig(action_form="delta", frozen=True)
     learner = QLearningRoleAllocator(config, 5)
     context = learner.CreateDefaultContext()
     for cost in (0.0, 5.0, 9.0):

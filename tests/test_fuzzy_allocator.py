@@ -22,9 +22,9 @@ def test_active_rules_are_products_of_memberships():
     np.testing.assert_allclose(strengths, [0.1, 0.15, 0.3, 0.45])
 
 
-def _allocator(mode="learn", update_rule="sarsa"):
+def _allocator(frozen=False, update_rule="sarsa"):
     config = LearningConfig(actions=[0.2, 0.6, 1.0], initial_role=0.6,
-                            learning_rate=0.5, discount=0.9, mode=mode,
+                            learning_rate=0.5, discount=0.9, frozen=frozen,
                             update_rule=update_rule)
     allocator = FuzzyQLearningRoleAllocator(config, num_signals=2,
                                             num_sets=3)
@@ -65,7 +65,7 @@ def test_td_error_is_shared_by_firing_strength(update_rule):
 
 
 def test_frozen_acts_without_learning():
-    allocator, context = _allocator(mode="frozen")
+    allocator, context = _allocator(frozen=True)
     before = allocator.get_learned_state(context)
     _step(allocator, context, FIRST, 0.0)
     assert _step(allocator, context, SECOND, 2.0) == pytest.approx(0.8)
@@ -84,7 +84,7 @@ def test_ties_are_broken_by_the_uniform_samples():
 
 def test_fuzzy_allocator_in_the_loop_gives_continuous_roles():
     scenario = load_scenario(task="one_dof", overrides=[
-        "episodes=1", "task.time_limit=0.6", "learning.algorithm=fuzzy",
+        "episodes=1", "task.time_limit=0.6", "allocator.kind=fuzzy_q",
         "visualization.record=false"])
     runner = EpisodeRunner(scenario)
     result = runner.run()[0]

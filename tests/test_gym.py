@@ -37,7 +37,7 @@ def test_a_fixed_role_through_the_env_scores_as_the_runner(space, action):
                          action_space=space)
     rewards, info = _episode(env, action, seed=5)
     runner = EpisodeRunner(load_scenario(task="one_dof", overrides=[
-        *SHORT, "learning.mode=fixed", "learning.fixed_role=0.6", "seed=5",
+        *SHORT, "allocator.kind=fixed", "learning.fixed_role=0.6", "seed=5",
         "visualization.record=false"]))
     expected = runner.run_episode(0)
     assert info["status"] == expected.status

@@ -59,7 +59,7 @@ def test_same_seed_same_results_and_seeds_differ():
 
 
 def test_fixed_role_baseline_holds_alpha():
-    _, results = _run("one_dof", 1, "learning.mode=fixed",
+    _, results = _run("one_dof", 1, "allocator.kind=fixed",
                       "learning.fixed_role=0.8")
     np.testing.assert_array_equal(results[0].series["alpha"], 0.8)
 
@@ -125,7 +125,7 @@ def test_cli_run_records_html(tmp_path):
 
 
 def test_measured_jerk_is_close_to_commanded_on_the_one_dof_model():
-    runs = {signal: _run("one_dof", 1, "learning.mode=fixed",
+    runs = {signal: _run("one_dof", 1, "allocator.kind=fixed",
                          f"metrics.jerk_signal={signal}")[1][0]
             for signal in ("commanded", "measured")}
     # The signal is only measured, so the motion is the same ...

@@ -29,7 +29,7 @@ def test_the_role_after_a_step_is_the_next_alpha_sample():
     for episode in range(2):
         learner.run_episode(episode)
     greedy = validity.scenario_for("one_dof", [], [
-        *limit, "learning.mode=frozen"])
+        *limit, "learning.frozen=true"])
     runner = EpisodeRunner(greedy, q_table=learner.q_table)
     result = runner.run_episode(0)
     log = runner.system.logs["signals"].FindLog(

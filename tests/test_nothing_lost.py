@@ -124,6 +124,9 @@ def test_a_file_changed_since_the_run_is_refused_naming_it(run):
      "policy.npz", "pickled"),
     (lambda run: _policy(run, episodes_done=np.array(7)), "policy.npz",
      "episodes_done is 7"),
+    (lambda run: _policy(run, allocator=np.array("fuzzy_q")), "policy.npz",
+     "allocator 'fuzzy_q' is not scenario.yaml's allocator.kind "
+     "'q_learning'"),
     (lambda run: (run / "series.csv.gz").write_bytes(
         (run / "series.csv.gz").read_bytes()[:50]),
      "series.csv.gz", "gzip"),

@@ -132,9 +132,9 @@ def test_coordinate_descent_tries_fewer_and_never_worsens(exhaustive):
 
 def test_a_constant_schedule_runs_as_the_fixed_role():
     assert ex.schedule_overrides((0.6, 0.6, 0.6)) == (
-        "learning.mode=fixed", "learning.fixed_role=0.6")
+        "allocator.kind=fixed", "learning.fixed_role=0.6")
     assert ex.schedule_overrides((0.2, 0.4, 0.6)) == (
-        "learning.mode=schedule", "learning.schedule=[0.2,0.4,0.6]")
+        "allocator.kind=schedule", "learning.schedule=[0.2,0.4,0.6]")
 
 
 def test_held_out_seeds_must_differ_from_training_seeds():

@@ -1,4 +1,4 @@
-"""The phase-scheduled role (learning.mode: schedule): the task phases at
+"""The phase-scheduled role (allocator.kind: schedule): the task phases at
 hand-checked points, the role it holds per phase, phases that only advance,
 and its identity with a fixed role when constant."""
 
@@ -44,7 +44,7 @@ def test_arm_phases(position, phase):
 
 
 def _allocator(schedule):
-    config = LearningConfig(mode="schedule", schedule=list(schedule))
+    config = LearningConfig(schedule=list(schedule))
     system = PhaseScheduledRoleAllocator(config, 4,
                                          TaskGeometry(OneDofTaskConfig()))
     return system, system.CreateDefaultContext()
@@ -93,9 +93,9 @@ def _episode(task, overrides, time_limit):
 
 
 def test_a_constant_schedule_is_the_fixed_role_bit_for_bit():
-    fixed = _episode("one_dof", ["learning.mode=fixed",
+    fixed = _episode("one_dof", ["allocator.kind=fixed",
                                  "learning.fixed_role=0.6"], 3.0)
-    constant = _episode("one_dof", ["learning.mode=schedule",
+    constant = _episode("one_dof", ["allocator.kind=schedule",
                                     "learning.schedule=[0.6, 0.6, 0.6]"],
                         3.0)
     # repr round-trips floats exactly (and NaN, the unreached completion
@@ -106,7 +106,7 @@ def test_a_constant_schedule_is_the_fixed_role_bit_for_bit():
 
 @pytest.mark.slow
 def test_an_episode_switches_at_the_phase_boundaries():
-    result = _episode("one_dof", ["learning.mode=schedule",
+    result = _episode("one_dof", ["allocator.kind=schedule",
                                   "learning.schedule=[0.2, 0.6, 0.4]"], 30.0)
     assert result.reached
     alpha, position = result.series["alpha"], result.series["position"][:, 0]
@@ -124,7 +124,7 @@ def test_an_episode_switches_at_the_phase_boundaries():
 def test_cli_refuses_a_bad_schedule_in_one_line(tmp_path):
     result = subprocess.run(
         [sys.executable, "-m", "roledrake.app.cli", "run", "--task", "one_dof",
-         "--set", "learning.mode=schedule", "--set",
+         "--set", "allocator.kind=schedule", "--set",
          "learning.schedule=[0.4, 0.4, 1.5]", "--out", str(tmp_path / "o")],
         capture_output=True, text=True)
     assert result.returncode == 2

@@ -48,7 +48,7 @@ def _claims_1_and_5(curve_of_seed, fixed_oes, learned_oes):
     plan, study = _study(curve_of_seed, fixed_oes, learned_oes)
     specs = [plan.learn(cell) for cell in plan.cells("one_dof")]
     return (ex.claim_1(study, specs)[1],
-            ex.claim_5(study, plan.cells("one_dof"), "crisp")[1])
+            ex.claim_5(study, plan.cells("one_dof"), "q_learning")[1])
 
 
 def test_verdicts_follow_the_numbers():

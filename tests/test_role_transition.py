@@ -151,8 +151,8 @@ def _run(kind, *extra, episodes=2):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("fixed", [
-    ("learning.mode=fixed", "learning.fixed_role=0.2"),
-    ("learning.mode=fixed", "learning.fixed_role=0.4",
+    ("allocator.kind=fixed", "learning.fixed_role=0.2"),
+    ("allocator.kind=fixed", "learning.fixed_role=0.4",
      "learning.initial_role=0.1"),
 ])
 def test_a_fixed_role_runs_byte_identical_under_every_setting(fixed):
@@ -168,7 +168,7 @@ def test_each_episode_starts_from_the_allocators_first_role(kind):
     # A schedule switches roles (0.1 -> 0.2 -> 0.4) and learns nothing,
     # so episode 1 after episode 0 must be episode 1 run alone: the reset
     # between episodes leaves no role of episode 0's end behind.
-    schedule = ("learning.mode=schedule", "learning.schedule=[0.1,0.2,0.4]",
+    schedule = ("allocator.kind=schedule", "learning.schedule=[0.1,0.2,0.4]",
                 "task.time_limit=6.0")
     runner, results = _run(kind, *schedule)
     context = runner.system.admittance.GetMyContextFromRoot(

@@ -51,7 +51,7 @@ def test_any_executor_and_starting_q_table():
         again = run_sweep(scenarios, executor=pool)[0]
     _same(learned, again)
     frozen = load_scenario(task="one_dof", overrides=[
-        "episodes=1", "task.time_limit=1.0", "learning.mode=frozen",
+        "episodes=1", "task.time_limit=1.0", "learning.frozen=true",
         "visualization.record=false"])
     evaluated = run_sweep([frozen], workers=1,
                           q_tables=[learned.q_table])[0]
@@ -91,7 +91,7 @@ def test_learning_log_is_what_a_logged_rerun_sees():
 
 def test_learning_log_of_a_run_without_features_is_refused():
     fixed = load_scenario(task="one_dof", overrides=[
-        "episodes=1", "task.time_limit=0.1", "learning.mode=fixed",
+        "episodes=1", "task.time_limit=0.1", "allocator.kind=fixed",
         "visualization.record=false"])
     with pytest.raises(ValueError, match="learning_log"):
         run_scenario(dump_scenario(fixed), learning_log=True)

@@ -20,9 +20,9 @@ ROLES = (0.1, 0.2, 0.4, 0.6, 0.8, 1.0)
 POSITION = FEATURE_NAMES.index("position")
 
 
-def _bandit(mode="learn", tries=1):
+def _bandit(frozen=False, tries=1):
     bandit = ZoneBandit(ZoneBanditConfig(tries=tries),
-                        LearningConfig(mode=mode, initial_role=0.4),
+                        LearningConfig(frozen=frozen, initial_role=0.4),
                         FuzzyConfig(sets_per_signal=ZONES))
     return bandit, bandit.CreateDefaultContext()
 
@@ -90,7 +90,7 @@ def test_least_tried_first_then_the_lowest_mean():
 
 
 def test_frozen_it_plays_the_lowest_mean_and_learns_nothing():
-    bandit, context = _bandit(mode="frozen")
+    bandit, context = _bandit(frozen=True)
     table = np.zeros((2 * ZONES, 6))
     table[0] = [4, 3, 2, 9, 9, 9]
     table[ZONES] = [1, 1, 1, 0, 0, 0]            # roles 0.6-1 untried

@@ -148,7 +148,7 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate = commands.add_parser(
         "evaluate", help="score a run's learned policy frozen on new seeds",
         description="Runs the policy.npz of RUN_DIR greedily, without "
-                    "learning (learning.mode=frozen), for --episodes "
+                    "learning (learning.frozen=true), for --episodes "
                     "installations per seed, and writes evaluation.csv. "
                     "Ctrl-C keeps the seeds done in evaluation.partial "
                     "beside it, for --resume (exit status 2).")

@@ -1,6 +1,6 @@
 """A saved run's learned policy scored frozen (greedy, no learning) on new
 seeds: the same runs as the reproduction's greedy evaluation of a learned
-Q-table (``learning.mode: frozen``), so the run's own seed gives back that
+Q-table (``learning.frozen: true``), so the run's own seed gives back that
 evaluation's scores bit for bit. And the best fixed role of a scenario, the
 reference line of the learning curve."""
 
@@ -16,7 +16,7 @@ from typing import Callable, Dict, Optional, Sequence, Tuple
 
 import numpy as np
 
-from roledrake.config import (LearningMode, Scenario, dump_scenario,
+from roledrake.config import (AllocatorKind, Scenario, dump_scenario,
                               load_scenario)
 from roledrake.output.io import ResultSet, atomic_write_text, check_writable
 from roledrake.partial import PartialStore
@@ -33,7 +33,7 @@ def evaluation_scenario(scenario: Scenario, seed: int,
     installations of ``seed``, without recording."""
     return load_scenario(base=scenario, overrides=[
         f"seed={seed}", f"episodes={episodes}",
-        f"learning.mode={LearningMode.FROZEN}",
+        "learning.frozen=true",
         "visualization.record=false"])
 
 
@@ -122,7 +122,7 @@ def best_fixed_role(scenario: Scenario, episodes: int, workers: int = 2,
     installations only; NaN if none)."""
     roles = list(scenario.learning.actions)
     scenarios = [load_scenario(base=scenario, overrides=[
-        f"episodes={episodes}", f"learning.mode={LearningMode.FIXED}",
+        f"episodes={episodes}", f"allocator.kind={AllocatorKind.FIXED}",
         f"learning.fixed_role={role!r}", "visualization.record=false"])
         for role in roles]
     results = run_sweep(scenarios, workers=workers, on_done=on_done)

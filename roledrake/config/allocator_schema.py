@@ -27,23 +27,6 @@ class Exploration(Choice):
     EPSILON_GREEDY = "epsilon_greedy"
 
 
-class LearningMode(Choice):
-    """``learning.mode``: whether and how the allocator learns."""
-
-    # Update Q.
-    LEARN = "learn"
-    # Greedy on a fixed Q.
-    FROZEN = "frozen"
-    # Hold ``fixed_role``.
-    FIXED = "fixed"
-    # alpha_1 from the variable-damping law (variable_damping.*;
-    # roledrake.systems.variable_damping).
-    VARIABLE_DAMPING = "variable_damping"
-    # Hold ``schedule``'s role of the task phase the panel is in: a
-    # reference that knows the phase, not a method (no allocator is told).
-    SCHEDULE = "schedule"
-
-
 class ActionForm(Choice):
     """``learning.action_form``: what an action of the paper's learner
     (``allocator.kind: q_learning``) sets."""
@@ -54,16 +37,6 @@ class ActionForm(Choice):
     # step up, with the current role folded into the state (states x
     # roles rows), so alpha_1 cannot jump.
     DELTA = "delta"
-
-
-class AllocatorAlgorithm(Choice):
-    """``learning.algorithm``: the role allocator."""
-
-    # One Q row per strongest-set state (the paper's).
-    CRISP = "crisp"
-    # Every firing rule weighted by its strength, continuous alpha_1
-    # (Glorennec & Jouffe 1997; roledrake.systems.fuzzy_allocator).
-    FUZZY = "fuzzy"
 
 
 @dataclasses.dataclass
@@ -79,11 +52,13 @@ class LearningConfig:
     update_rule: str = UpdateRule.SARSA.value
     exploration: str = Exploration.GREEDY.value
     epsilon: float = 0.1
-    mode: str = LearningMode.LEARN.value
+    # A learning allocator acts greedily on its Q and does not update it.
+    frozen: bool = False
+    # alpha_1 of ``allocator.kind: fixed``.
     fixed_role: float = 0.4
-    # alpha_1 per task phase (TASK_PHASES order) in mode ``schedule``.
+    # alpha_1 per task phase (TASK_PHASES order) of ``allocator.kind:
+    # schedule``.
     schedule: List[float] = _list(0.4, 0.4, 0.4)
-    algorithm: str = AllocatorAlgorithm.CRISP.value
     # What an action of the paper's learner (q_learning) sets.
     action_form: str = ActionForm.ABSOLUTE.value
 
@@ -144,15 +119,16 @@ class OscillationGuardConfig:
 class AllocatorConfig:
     """The role allocator of the loop (docs/guide/allocators.md).
 
-    ``kind`` is a built-in name (:class:`AllocatorKind`) or
-    ``"package.module:factory"``; empty takes it from ``learning.mode`` and
-    ``learning.algorithm`` (the format before allocators were pluggable).
-    A factory is called as ``factory(config, time_step)`` with this section
-    and the control period (s) and returns a Drake System (see
-    :mod:`roledrake.systems.contract`); ``params`` are its settings.
+    ``kind`` is a built-in name (:class:`AllocatorKind`), the paper's
+    ``q_learning`` by default, or ``"package.module:factory"``. A factory
+    is called as ``factory(config, time_step)`` with this section and the
+    control period (s) and returns a Drake System (see
+    :mod:`roledrake.systems.contract`); ``params`` are its settings. The
+    built-ins read their own sections (``variable_damping``,
+    ``force_adaptation``, ``role_learner``, ``zone_bandit``).
     """
 
-    kind: str = ""
+    kind: str = AllocatorKind.Q_LEARNING.value
     params: Dict[str, float] = dataclasses.field(default_factory=dict)
     # One alpha_1 per task axis (on the arm: insertion along x, transport
     # along y, z) for the built-ins in PER_AXIS_KINDS; a user factory may
@@ -219,7 +195,7 @@ class RoleLearnerConfig:
     ``switch_cost`` per role step moved; the discount is
     ``discount_per_second`` to the power of ``learning.period``; Q starts
     at ``initial_value`` (0 is optimistic: every reward is negative) plus
-    ``keep_prior`` on "keep". ``learning.mode``, ``learning.update_rule``
+    ``keep_prior`` on "keep". ``learning.frozen``, ``learning.update_rule``
     and ``learning.exploration`` / ``epsilon`` apply as to the paper's.
     """
 
@@ -239,6 +215,6 @@ class ZoneBanditConfig:
     the mean cost (OES) the role accrued in that zone in earlier
     installations. While learning, every role is first tried ``tries``
     times in every zone. ``learning.actions``, ``initial_role`` (the role
-    of a zone nothing was tried in), ``period`` and ``mode`` apply."""
+    of a zone nothing was tried in), ``period`` and ``frozen`` apply."""
 
     tries: int = 2

@@ -160,6 +160,17 @@ def _value_done(stack) -> None:
         parent.items += 1
 
 
+# Fields no longer in the format, with what replaced them.
+REMOVED = {
+    "learning.mode": "removed; choose the allocator with allocator.kind "
+                     "(e.g. allocator.kind: fixed) and learning.frozen: true "
+                     "for a frozen policy",
+    "learning.algorithm": "removed; choose the allocator with "
+                          "allocator.kind (fuzzy: allocator.kind: fuzzy_q; "
+                          "crisp: q_learning, the default)",
+}
+
+
 def _check_shape(data: dict, defaults, path: str) -> None:
     """Every key of ``data`` is a field of the dataclass instance
     ``defaults``, sections are mappings, lists are lists, mappings
@@ -172,6 +183,8 @@ def _check_shape(data: dict, defaults, path: str) -> None:
         if key == "__tag__":
             continue
         where = f"{path}{key}"
+        if where in REMOVED:
+            raise ConfigError(f"{where}: {REMOVED[where]}")
         if key not in fields:
             raise ConfigError(f"{where}: unknown field (known: "
                               f"{', '.join(fields)})")

@@ -17,9 +17,8 @@ from typing import Dict, List, Optional, Tuple, Union
 # The sections that live in their own modules, re-exported: this module
 # is the whole YAML format.
 from roledrake.config.allocator_schema import (  # noqa: F401 (re-exported)
-    FACTORY_PATTERN, ActionForm, AllocatorAlgorithm, AllocatorConfig,
-    AllocatorKind,
-    Exploration, ForceAdaptationConfig, LearningConfig, LearningMode,
+    FACTORY_PATTERN, ActionForm, AllocatorConfig, AllocatorKind,
+    Exploration, ForceAdaptationConfig, LearningConfig,
     OscillationGuardConfig, RoleLearnerConfig, UpdateRule,
     VariableDampingConfig, ZoneBanditConfig)
 from roledrake.config.base import (  # noqa: F401 (re-exported)
@@ -279,21 +278,8 @@ TASKS = {"arm": ArmTaskConfig, "one_dof": OneDofTaskConfig}
 
 
 def allocator_kind(scenario: Scenario) -> str:
-    """The allocator ``scenario`` runs: ``allocator.kind``, or when that is
-    empty the built-in that ``learning.mode`` and ``learning.algorithm``
-    name."""
-    if scenario.allocator.kind:
-        return scenario.allocator.kind
-    mode = scenario.learning.mode
-    if mode == LearningMode.FIXED:
-        return AllocatorKind.FIXED.value
-    if mode == LearningMode.VARIABLE_DAMPING:
-        return AllocatorKind.VARIABLE_DAMPING.value
-    if mode == LearningMode.SCHEDULE:
-        return AllocatorKind.SCHEDULE.value
-    if scenario.learning.algorithm == AllocatorAlgorithm.FUZZY:
-        return AllocatorKind.FUZZY_Q.value
-    return AllocatorKind.Q_LEARNING.value
+    """The allocator ``scenario`` runs: ``allocator.kind``."""
+    return scenario.allocator.kind
 
 
 def q_table_shape(scenario: Scenario) -> Optional[Tuple[int, int]]:

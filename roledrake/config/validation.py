@@ -15,12 +15,11 @@ from roledrake.config.ranges import (  # noqa: F401 (re-exported)
 from roledrake.config.schema import (ARM_MODEL_URL, FACTORY_PATTERN,
                                      FEATURE_NAMES, MAX_FILTER_ORDER,
                                      MIN_HUMAN_ROLE, TASK_PHASES,
-                                     ActionForm, AllocatorAlgorithm,
-                                     AllocatorKind,
+                                     ActionForm, AllocatorKind,
                                      ArmIkMethod, ArmTaskConfig, ConfigError,
                                      Exploration, FilterKind, FuzzyConfig,
                                      JerkSignal,
-                                     LearningMode, LiteralRobotForce,
+                                     LiteralRobotForce,
                                      MetricForm, MetricsConfig, NoiseModel,
                                      OneDofTaskConfig, OperatorConfig,
                                      OperatorVariant, PositionFeature, RoleLaw,
@@ -260,7 +259,7 @@ def _validate_admittance(scenario: Scenario) -> None:
 
 def _validate_learning(scenario: Scenario) -> None:
     learning = scenario.learning
-    _choice(learning.mode, LearningMode.values(), "learning.mode")
+    _flag(learning.frozen, "learning.frozen")
     _require(isinstance(learning.actions, (list, tuple))
              and 1 <= len(learning.actions) <= MAX_ACTIONS,
              "learning.actions",
@@ -272,7 +271,7 @@ def _validate_learning(scenario: Scenario) -> None:
              f"{learning.actions})")
     # The allocator starts from initial_role; the fixed baseline holds
     # fixed_role, which must be one of the actions too when it is used.
-    fixed = learning.mode == LearningMode.FIXED
+    fixed = allocator_kind(scenario) == AllocatorKind.FIXED
     names = ["initial_role"] + ["fixed_role"] * fixed
     _role(learning.fixed_role, "learning.fixed_role")
     for name in names:
@@ -288,7 +287,7 @@ def _validate_learning(scenario: Scenario) -> None:
     for index, value in enumerate(learning.schedule):
         field = f"learning.schedule[{index}]"
         _role(value, field)
-        _require(learning.mode != LearningMode.SCHEDULE
+        _require(allocator_kind(scenario) != AllocatorKind.SCHEDULE
                  or low <= value <= high, field,
                  f"the {TASK_PHASES[index]} role must lie in the range of "
                  f"learning.actions [{low}, {high}] (got {value})")
@@ -302,8 +301,6 @@ def _validate_learning(scenario: Scenario) -> None:
             "learning.update_rule")
     _choice(learning.exploration, Exploration.values(),
             "learning.exploration")
-    _choice(learning.algorithm, AllocatorAlgorithm.values(),
-            "learning.algorithm")
     _choice(learning.action_form, ActionForm.values(),
             "learning.action_form")
 
@@ -312,21 +309,20 @@ def _validate_allocator(scenario: Scenario) -> None:
     allocator = scenario.allocator
     kind = allocator.kind
     _require(isinstance(kind, str) and (
-        kind in ("", *AllocatorKind.values())
+        kind in AllocatorKind.values()
         or FACTORY_PATTERN.match(kind) is not None), "allocator.kind",
         f"must be one of {list(AllocatorKind.values())} or "
         f"'package.module:factory' (got {kind!r})")
     for name, value in allocator.params.items():
         _finite(value, f"allocator.params.{name}")
     _flag(allocator.per_axis, "allocator.per_axis")
-    resolved = allocator_kind(scenario)
-    _require(not allocator.per_axis or resolved not in AllocatorKind.values()
-             or AllocatorKind(resolved) in PER_AXIS_KINDS,
+    _require(not allocator.per_axis or kind not in AllocatorKind.values()
+             or AllocatorKind(kind) in PER_AXIS_KINDS,
              "allocator.per_axis",
-             f"{resolved!r} has one role for all axes; per axis: "
+             f"{kind!r} has one role for all axes; per axis: "
              f"{[str(k.value) for k in PER_AXIS_KINDS]} or a user factory")
     if allocator.axis_roles:
-        _require(allocator.per_axis and resolved == AllocatorKind.FIXED,
+        _require(allocator.per_axis and kind == AllocatorKind.FIXED,
                  "allocator.axis_roles",
                  "needs allocator.per_axis: true with the fixed allocator")
         _vector(allocator.axis_roles, scenario.task.dim,

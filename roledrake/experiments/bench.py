@@ -5,7 +5,7 @@ Every allocator meets a population of simulated operators
 the literature ranges, in every named variant (the strata), each of its own draw.
 Allocators that learn train on the *training* operators and seeds, one
 learned state carried from run to run through all of them, and are scored
-frozen (``learning.mode: frozen``) on *held-out* operators and seeds; the
+frozen (``learning.frozen: true``) on *held-out* operators and seeds; the
 others are scored on the held-out ones directly. The references are
 chosen on training data too: the oracle phase schedule and the best fixed
 role (:mod:`roledrake.experiments.oracle`) on the oracle's training units,
@@ -22,8 +22,8 @@ from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from roledrake.config import (AllocatorKind, LearningMode, Scenario,
-                              dump_scenario, load_scenario)
+from roledrake.config import (AllocatorKind, Scenario, dump_scenario,
+                              load_scenario)
 from roledrake.experiments.oracle import (OracleResult, installations_left,
                                           run_oracle, schedule_overrides,
                                           schedule_text)
@@ -175,7 +175,7 @@ def fixed_name(role: float) -> str:
 
 def fixed_entry(role: float) -> Entry:
     """The fixed role ``role`` as an entry."""
-    return Entry((f"learning.mode={LearningMode.FIXED}",
+    return Entry((f"allocator.kind={AllocatorKind.FIXED}",
                   f"learning.fixed_role={role!r}"), False)
 
 
@@ -410,9 +410,9 @@ def run_bench(preset: BenchPreset, base: Sequence[str] = (),
 
     def scenario(entry: Entry, operator: Operator, seed: int, episodes: int,
                  frozen: bool = False) -> Scenario:
-        mode = [f"learning.mode={LearningMode.FROZEN}"] if frozen else []
+        greedy = ["learning.frozen=true"] if frozen else []
         return load_scenario(task=preset.task, overrides=[
-            *common, *entry.overrides, *operator.overrides(), *mode,
+            *common, *entry.overrides, *operator.overrides(), *greedy,
             f"seed={seed}", f"episodes={episodes}"])
 
     oracle = run_oracle(preset.task, preset.oracle, executor, common,

@@ -19,7 +19,7 @@ import dataclasses
 import time
 from typing import Dict, List, Optional, Sequence, Tuple
 
-from roledrake.config import LearningMode, load_scenario_text
+from roledrake.config import AllocatorKind, load_scenario_text
 from roledrake.output.results import EpisodeResult
 from roledrake.runner import EpisodeRunner, PausedEpisode
 from roledrake.task import TaskGeometry
@@ -48,11 +48,11 @@ class ScheduleRuns:
         return sum(len(runs) for runs in self.episodes.values())
 
 
-def schedule_mode(schedule: Schedule) -> Tuple[str, str]:
+def schedule_allocator(schedule: Schedule) -> Tuple[str, str]:
     """The overrides that run ``schedule`` (alpha_1 per phase) as a phase
     schedule."""
     roles = ",".join(f"{role:g}" for role in schedule)
-    return (f"learning.mode={LearningMode.SCHEDULE}",
+    return (f"allocator.kind={AllocatorKind.SCHEDULE}",
             f"learning.schedule=[{roles}]")
 
 
@@ -61,22 +61,21 @@ def run_schedules(scenario_yaml: str,
     """Runs the scenario's episodes under every schedule in this process.
 
     Args:
-        scenario_yaml: a scenario with ``learning.mode: schedule``
+        scenario_yaml: a scenario with ``allocator.kind: schedule``
             (``dump_scenario``); its own schedule is replaced by each of
             ``schedules``, and must hold their role for the phase the
             panel starts in, as they all must.
         schedules: alpha_1 per phase, each.
 
     Raises:
-        ValueError: the scenario is not in schedule mode, or a schedule
+        ValueError: the scenario's allocator is not the schedule, or a schedule
             holds another role for the starting phase.
     """
     started = time.perf_counter()
     scenario = load_scenario_text(scenario_yaml)
-    if LearningMode.parse(scenario.learning.mode, "learning.mode") is not (
-            LearningMode.SCHEDULE):
-        raise ValueError(f"learning.mode: run_schedules runs schedules "
-                         f"(got {scenario.learning.mode!r})")
+    if scenario.allocator.kind != AllocatorKind.SCHEDULE:
+        raise ValueError(f"allocator.kind: run_schedules runs schedules "
+                         f"(got {scenario.allocator.kind!r})")
     geometry = TaskGeometry(scenario.task)
     first = geometry.phase(geometry.start)
     schedules = [tuple(float(role) for role in s) for s in schedules]

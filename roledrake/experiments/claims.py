@@ -10,14 +10,15 @@ from typing import Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from roledrake.config import AllocatorAlgorithm
+from roledrake.config import AllocatorKind
 from roledrake.experiments.analysis import (curves, episode_values,
                                             equal_weight_oes,
                                             mean_series, phase_means,
                                             window_mean, window_text,
                                             windows)
 from roledrake.experiments.oracle import OracleResult, schedule_text
-from roledrake.experiments.plan import AMENDED_NAME, Cell, RunSpec, Study
+from roledrake.experiments.plan import (AMENDED_NAME, STUDIED, Cell, RunSpec,
+                                        Study)
 from roledrake.experiments.presets import FIXED_ROLES, TASK_NAMES
 from roledrake.experiments.stats import (Estimate, bootstrap_ci, mean_ci,
                                          paired_difference, pearson, plateau_test,
@@ -40,7 +41,7 @@ class ClaimRow:
     claim: Union[int, str]
     figure: str
     task: str
-    algorithm: str
+    allocator: str
     statement: str
     measured: str
     verdict: str
@@ -232,7 +233,7 @@ def claim_4(study: Study, specs: Sequence[RunSpec]) -> Tuple[str, str, dict]:
     return measured, verdict, {}
 
 
-def fixed_vs_learned(study: Study, cells: Sequence[Cell], algorithm: str,
+def fixed_vs_learned(study: Study, cells: Sequence[Cell], allocator: str,
                      learned_cells: Optional[Sequence[Cell]] = None
                      ) -> Tuple[np.ndarray, Dict[float, np.ndarray]]:
     """Mean OES per cell of the frozen learned policy and of each fixed
@@ -241,7 +242,7 @@ def fixed_vs_learned(study: Study, cells: Sequence[Cell], algorithm: str,
     amended learner's cells against the literal cells' fixed roles)."""
     plan = study.plan
     learned = np.array([np.mean(episode_values(
-        study[plan.frozen(cell, algorithm)], "oes"))
+        study[plan.frozen(cell, allocator)], "oes"))
         for cell in (cells if learned_cells is None else learned_cells)])
     fixed = {role: np.array([np.mean(episode_values(
         study[plan.fixed(cell, role)], "oes")) for cell in cells])
@@ -249,7 +250,7 @@ def fixed_vs_learned(study: Study, cells: Sequence[Cell], algorithm: str,
     return learned, fixed
 
 
-def claim_5(study: Study, cells: Sequence[Cell], algorithm: str,
+def claim_5(study: Study, cells: Sequence[Cell], allocator: str,
             learned_cells: Optional[Sequence[Cell]] = None
             ) -> Tuple[str, str, dict]:
     """Learned role beats every fixed role (Fig. 12): per fixed role the
@@ -259,7 +260,7 @@ def claim_5(study: Study, cells: Sequence[Cell], algorithm: str,
     units (in hindsight when the study has no oracle on the task); the
     learned policies of ``learned_cells`` when given
     (:func:`fixed_vs_learned`)."""
-    learned, fixed = fixed_vs_learned(study, cells, algorithm,
+    learned, fixed = fixed_vs_learned(study, cells, allocator,
                                       learned_cells)
     ratios = {role: ratio_ci(values, learned)
               for role, values in fixed.items()}
@@ -367,13 +368,13 @@ def amended_row(study: Study, claim: int, task: str) -> ClaimRow:
     if claim == 3:
         result = claim_3(study, [plan.learn(cell) for cell in cells])
     elif claim == 5:
-        result = claim_5(study, plan.cells(task), AllocatorAlgorithm.CRISP,
+        result = claim_5(study, plan.cells(task), AllocatorKind.Q_LEARNING,
                          learned_cells=cells)
     else:
         raise ValueError(f"no amended row of claim {claim}")
     measured, verdict, _ = result
     return ClaimRow(amended_label(claim), "", TASK_NAMES[task],
-                    AllocatorAlgorithm.CRISP.value, STATEMENTS[claim],
+                    STUDIED[AllocatorKind.Q_LEARNING], STATEMENTS[claim],
                     measured, verdict, len(cells))
 
 
@@ -383,25 +384,26 @@ def claims_table(study: Study) -> List[ClaimRow]:
     plan = study.plan
     rows = []
 
-    def add(claim, task, algorithm, result, n):
+    def add(claim, task, allocator, result, n):
         measured, verdict, _ = result
         rows.append(ClaimRow(claim, f"{FIGURES[claim]}.png",
-                             TASK_NAMES[task], algorithm, STATEMENTS[claim],
+                             TASK_NAMES[task], STUDIED[allocator],
+                             STATEMENTS[claim],
                              measured, verdict, n))
 
     for claim, function in ((1, claim_1), (2, claim_2), (3, claim_3),
                             (4, claim_4)):
-        for algorithm, task in plan.main_groups():
-            specs = [plan.learn(cell, algorithm)
-                     for cell in plan.cells(task, algorithm)]
-            add(claim, task, algorithm, function(study, specs), len(specs))
+        for allocator, task in plan.main_groups():
+            specs = [plan.learn(cell, allocator)
+                     for cell in plan.cells(task, allocator)]
+            add(claim, task, allocator, function(study, specs), len(specs))
         if claim == 3:
             rows += [amended_row(study, 3, task) for task in plan.tasks()]
-    for algorithm, task in plan.main_groups():
-        cells = plan.cells(task, algorithm)
-        add(5, task, algorithm, claim_5(study, cells, algorithm), len(cells))
+    for allocator, task in plan.main_groups():
+        cells = plan.cells(task, allocator)
+        add(5, task, allocator, claim_5(study, cells, allocator), len(cells))
     rows += [amended_row(study, 5, task) for task in plan.tasks()]
-    add(6, plan.preset.w1_task, AllocatorAlgorithm.CRISP, claim_6(study),
+    add(6, plan.preset.w1_task, AllocatorKind.Q_LEARNING, claim_6(study),
         len(plan.preset.w1_seeds))
     for oracle in study.oracles:
         measured, verdict = oracle_claim(oracle)
@@ -438,7 +440,7 @@ def sensitivity_table(study: Study) -> List[Dict[str, str]]:
             specs = [study.plan.learn(cell) for cell in cells]
             measured_1, verdict_1, _ = claim_1(study, specs)
             measured_5, verdict_5, _ = claim_5(study, cells,
-                                               AllocatorAlgorithm.CRISP)
+                                               AllocatorKind.Q_LEARNING)
             row.update({"claim 1": verdict_1, "claim 1 numbers": measured_1,
                         "claim 5": verdict_5, "claim 5 numbers": measured_5})
         rows.append(row)
@@ -462,7 +464,7 @@ def sensitivity_numbers(study: Study) -> List[Dict[str, object]]:
         specs = [study.plan.learn(cell) for cell in cells]
         _, verdict_1, numbers_1 = claim_1(study, specs)
         _, verdict_5, numbers_5 = claim_5(study, cells,
-                                          AllocatorAlgorithm.CRISP)
+                                          AllocatorKind.Q_LEARNING)
         for claim, verdict, statistic, unit, estimate in (
                 (1, verdict_1, "OES drop, first to last window", "OES",
                  numbers_1["drop"]),

@@ -94,10 +94,10 @@ def row_variable_damping(extra: Sequence[str] = ()) -> Row:
     Agrees when some gain lowers the RMS force below the best fixed role's
     without a longer completion time (the direction the studies report).
     """
-    fixed = {role: _effort(_run(["learning.mode=fixed",
+    fixed = {role: _effort(_run(["allocator.kind=fixed",
                                  f"learning.fixed_role={role}", *extra]))
              for role in FIXED_ROLES}
-    variable = {gain: _effort(_run(["learning.mode=variable_damping",
+    variable = {gain: _effort(_run(["allocator.kind=variable_damping",
                                     f"variable_damping.gain={gain}",
                                     *extra]))
                 for gain in VARIABLE_DAMPING_GAINS}
@@ -149,7 +149,7 @@ def row_oscillation_onset() -> Row:
     index = {}
     for name, extra in (("nominal", ()), ("stiff", STIFF_OPERATOR)):
         index[name] = {role: _effort(_run([
-            "learning.mode=fixed", f"learning.fixed_role={role}",
+            "allocator.kind=fixed", f"learning.fixed_role={role}",
             *extra]))["oscillation"] for role in OSCILLATION_ROLES}
     onset = {name: _onset(values) for name, values in index.items()}
     agrees = onset["stiff"] > onset["nominal"]
@@ -197,7 +197,7 @@ def row_minimum_jerk(role: float = 0.4) -> Row:
     operator = scenario.operator
     distance = abs(scenario.task.entrance[0] - scenario.task.start[0])
     duration = distance / operator.transport_speed
-    results = _run(["learning.mode=fixed", f"learning.fixed_role={role}"])
+    results = _run(["allocator.kind=fixed", f"learning.fixed_role={role}"])
     shapes, r_squared, forces = [], [], []
     for result in results:
         time = result.series["time"]

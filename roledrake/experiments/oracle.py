@@ -1,7 +1,7 @@
 """Room to win: the best phase schedule beside the best fixed role.
 
 A schedule holds one alpha_1 per task phase (transport, approach,
-insertion; ``learning.mode: schedule``,
+insertion; ``allocator.kind: schedule``,
 :mod:`roledrake.systems.phase_schedule`). The oracle is the schedule with
 the lowest mean OES over its training units (operators x seeds, each with
 ``episodes`` installations); the best fixed role is the constant schedule
@@ -37,10 +37,10 @@ from typing import Callable, Dict, List, Sequence, Tuple
 
 import numpy as np
 
-from roledrake.config import (TASK_PHASES, LearningMode, Scenario,
+from roledrake.config import (TASK_PHASES, AllocatorKind, Scenario,
                               dump_scenario, load_scenario)
 from roledrake.experiments import oracle_cache
-from roledrake.experiments.branching import run_schedules, schedule_mode
+from roledrake.experiments.branching import run_schedules, schedule_allocator
 from roledrake.experiments.presets import (TASK_NAMES, OracleSearch,
                                            OracleSize, Overrides)
 from roledrake.experiments.stats import Estimate, bootstrap_ci, ratio_ci
@@ -113,9 +113,9 @@ def schedule_overrides(schedule: Schedule) -> Tuple[str, ...]:
     """The overrides that run ``schedule``: a constant one as the fixed
     role."""
     if len(set(schedule)) == 1:
-        return (f"learning.mode={LearningMode.FIXED}",
+        return (f"allocator.kind={AllocatorKind.FIXED}",
                 f"learning.fixed_role={schedule[0]:g}")
-    return schedule_mode(schedule)
+    return schedule_allocator(schedule)
 
 
 def schedule_text(schedule: Schedule) -> str:
@@ -268,7 +268,7 @@ def unit_scenario(task: str, size: OracleSize, extra: Sequence[str],
     return load_scenario(task=task, overrides=[
         f"seed={seed}", f"episodes={size.episodes}",
         "visualization.record=false", *extra, *operator,
-        *schedule_mode(schedule)])
+        *schedule_allocator(schedule)])
 
 
 def _unit_scenarios(task: str, size: OracleSize, extra: Sequence[str],

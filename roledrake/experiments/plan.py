@@ -3,8 +3,8 @@
 :class:`Plan` turns a :class:`~roledrake.experiments.presets.Preset` into
 run specifications, :func:`run_study` runs them through
 :func:`roledrake.sweep.run_sweep` (the learning and fixed-role runs first,
-then the learned Q-tables evaluated greedily with ``learning.mode:
-frozen``, the preset's oracles searching beside them) and :class:`Study`
+then the learned Q-tables evaluated greedily with ``learning.frozen:
+true``, the preset's oracles searching beside them) and :class:`Study`
 looks their results up. Identical scenarios run once.
 """
 
@@ -18,8 +18,8 @@ from typing import (Callable, Collection, Dict, List, Optional, Sequence,
 
 import numpy as np
 
-from roledrake.config import (TASKS, AllocatorAlgorithm, ConfigError,
-                              LearningMode, OperatorVariant, Scenario,
+from roledrake.config import (TASKS, AllocatorKind, ConfigError,
+                              OperatorVariant, Scenario,
                               dump_scenario, load_scenario,
                               load_scenario_text)
 from roledrake.experiments.bench import PAPER_ABLATION
@@ -39,6 +39,8 @@ EPISODE_COST = {"arm": 5.0, "one_dof": 1.5}
 # claims 3 and 5: the last cumulative entry of the bench's ablation, the
 # one that carries every change (chosen for that, not by its score).
 AMENDED_NAME, AMENDED_OVERRIDES = PAPER_ABLATION[-1]
+# The main study's learners, by the short name its tables give them.
+STUDIED = {AllocatorKind.Q_LEARNING: "crisp", AllocatorKind.FUZZY_Q: "fuzzy"}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -92,31 +94,31 @@ class Plan:
                 *self.time_limit, *cell.extra)
 
     def learn(self, cell: Cell,
-              algorithm: str = AllocatorAlgorithm.CRISP) -> RunSpec:
+              allocator: str = AllocatorKind.Q_LEARNING) -> RunSpec:
         """The learning run of a cell."""
         return RunSpec(cell.task, (*self._base(cell),
                                    f"episodes={self.preset.episodes}",
-                                   f"learning.algorithm={algorithm}"))
+                                   f"allocator.kind={allocator}"))
 
     def frozen(self, cell: Cell,
-               algorithm: str = AllocatorAlgorithm.CRISP) -> RunSpec:
+               allocator: str = AllocatorKind.Q_LEARNING) -> RunSpec:
         """The greedy evaluation of the learning run's final Q-table."""
-        return RunSpec(cell.task, (*self.learn(cell, algorithm).overrides,
-                                   f"learning.mode={LearningMode.FROZEN}",
+        return RunSpec(cell.task, (*self.learn(cell, allocator).overrides,
+                                   "learning.frozen=true",
                                    f"episodes={self.preset.eval_episodes}"))
 
     def fixed(self, cell: Cell, role: float) -> RunSpec:
         """The cell's operator with alpha_1 held at ``role``."""
         return RunSpec(cell.task, (*self._base(cell),
                                    f"episodes={self.preset.eval_episodes}",
-                                   f"learning.mode={LearningMode.FIXED}",
+                                   f"allocator.kind={AllocatorKind.FIXED}",
                                    f"learning.fixed_role={role:g}"))
 
     def cells(self, task: str,
-              algorithm: str = AllocatorAlgorithm.CRISP) -> List[Cell]:
+              allocator: str = AllocatorKind.Q_LEARNING) -> List[Cell]:
         """Operators x seeds of the main study on ``task``."""
-        crisp = AllocatorAlgorithm.parse(algorithm, "algorithm") is (
-            AllocatorAlgorithm.CRISP)
+        crisp = AllocatorKind.parse(allocator, "allocator") is (
+            AllocatorKind.Q_LEARNING)
         seeds = (self.preset.seeds if crisp
                  else self.preset.fuzzy_seeds).get(task, ())
         return [Cell(task, variant, seed)
@@ -124,18 +126,19 @@ class Plan:
                 for seed in seeds]
 
     def tasks(self,
-              algorithm: str = AllocatorAlgorithm.CRISP) -> List[str]:
-        """Tasks the study runs with ``algorithm``."""
-        crisp = AllocatorAlgorithm.parse(algorithm, "algorithm") is (
-            AllocatorAlgorithm.CRISP)
+              allocator: str = AllocatorKind.Q_LEARNING) -> List[str]:
+        """Tasks the study runs with ``allocator``."""
+        crisp = AllocatorKind.parse(allocator, "allocator") is (
+            AllocatorKind.Q_LEARNING)
         seeds = (self.preset.seeds if crisp
                  else self.preset.fuzzy_seeds)
         return [task for task in TASKS if seeds.get(task)]
 
     def main_groups(self) -> List[Tuple[str, str]]:
-        """(algorithm, task) pairs of the main study, crisp first."""
-        return [(algorithm, task) for algorithm in AllocatorAlgorithm
-                for task in self.tasks(algorithm)]
+        """(allocator, task) pairs of the main study, the crisp table
+        first."""
+        return [(allocator, task) for allocator in STUDIED
+                for task in self.tasks(allocator)]
 
     def amended_cells(self, task: str) -> List[Cell]:
         """The crisp cells of ``task`` (same operators and seeds) with the
@@ -175,12 +178,12 @@ class Plan:
         return None
 
     def claim5_groups(self) -> List[Tuple[str, List[Cell]]]:
-        """(algorithm, cells) evaluated against the fixed roles."""
-        groups = [(algorithm, self.cells(task, algorithm))
-                  for algorithm, task in self.main_groups()]
+        """(allocator, cells) evaluated against the fixed roles."""
+        groups = [(allocator, self.cells(task, allocator))
+                  for allocator, task in self.main_groups()]
         settings = [None, *(setting for setting in self.preset.sensitivity
                             if self.refusal(setting) is None)]
-        groups += [(AllocatorAlgorithm.CRISP, self.sensitivity_cells(setting))
+        groups += [(AllocatorKind.Q_LEARNING, self.sensitivity_cells(setting))
                    for setting in settings if self.preset.sensitivity]
         return groups
 
@@ -188,9 +191,9 @@ class Plan:
         """Learning and fixed-role runs (independent of each other), the
         amended learner's included."""
         specs = []
-        for algorithm, cells in self.claim5_groups():
+        for allocator, cells in self.claim5_groups():
             for cell in cells:
-                specs.append(self.learn(cell, algorithm))
+                specs.append(self.learn(cell, allocator))
                 specs += [self.fixed(cell, role) for role in FIXED_ROLES]
         for w1 in self.preset.w1_values:
             specs += [self.learn(cell) for cell in self.w1_cells(w1)]
@@ -206,18 +209,18 @@ class Plan:
         return [self.cells(task)[0] for task in self.tasks()]
 
     def replayed(self) -> List[Tuple[str, Cell]]:
-        """(algorithm, cell) of every greedy evaluation of the main study
+        """(allocator, cell) of every greedy evaluation of the main study
         whose first installation is replayed with and without its role
         switches (:func:`~roledrake.experiments.mechanism.
         switch_counterfactual`)."""
-        return [(algorithm, cell) for algorithm, task in self.main_groups()
-                for cell in self.cells(task, algorithm)]
+        return [(allocator, cell) for allocator, task in self.main_groups()
+                for cell in self.cells(task, allocator)]
 
     def stage_two(self) -> List[Tuple[RunSpec, RunSpec]]:
         """(frozen evaluation, the learning run whose Q-table it uses),
         the amended learner's included."""
-        pairs = [(self.frozen(cell, algorithm), self.learn(cell, algorithm))
-                 for algorithm, cells in self.claim5_groups()
+        pairs = [(self.frozen(cell, allocator), self.learn(cell, allocator))
+                 for allocator, cells in self.claim5_groups()
                  for cell in cells]
         return pairs + [(self.frozen(cell), self.learn(cell))
                         for cell in self.amended()]
@@ -252,13 +255,14 @@ class Study:
                 for key, result in self._results.items()]
 
     def compute_time(self) -> Dict[str, float]:
-        """Summed wall time (s) of the runs by task and learning mode, as
+        """Summed wall time (s) of the runs by task and allocator, as
         measured in the workers (for budgeting presets; a trace's logging
         is inside its learning run's)."""
         totals: Dict[str, float] = {}
         for scenario, result in self.items():
             name = (f"{type(scenario.task).__name__} "
-                    f"{scenario.learning.mode}")
+                    f"{scenario.allocator.kind}"
+                    f"{' frozen' if scenario.learning.frozen else ''}")
             totals[name] = totals.get(name, 0.0) + result.wall_time
         for oracle in self.oracles:
             totals[f"oracle {oracle.task}"] = oracle.compute_time
@@ -374,11 +378,11 @@ def _run_stages(plan: Plan, executor: Executor, progress: Progress):
         tables[key] = results[dump_scenario(learned.scenario)].q_table
     results.update(_sweep(frozen, executor, tables, progress))
     replays = {}
-    for algorithm, cell in plan.replayed():
-        spec, learned = plan.frozen(cell, algorithm), plan.learn(cell,
-                                                                 algorithm)
-        crisp = algorithm == AllocatorAlgorithm.CRISP
-        replays[algorithm, cell] = executor.submit(
+    for allocator, cell in plan.replayed():
+        spec, learned = plan.frozen(cell, allocator), plan.learn(cell,
+                                                                 allocator)
+        crisp = allocator == AllocatorKind.Q_LEARNING
+        replays[allocator, cell] = executor.submit(
             switch_counterfactual, cell.task, spec.overrides,
             results[dump_scenario(spec.scenario)].series[0]["alpha"],
             cell.seed, results[dump_scenario(learned.scenario)].q_table

@@ -13,7 +13,7 @@ from typing import Dict, List, Sequence
 
 import numpy as np
 
-from roledrake.config import (TASKS, AllocatorAlgorithm, LearningMode,
+from roledrake.config import (TASKS, AllocatorKind,
                               default_scenario, scenario_fields)
 from roledrake.experiments.analysis import (curves, episode_values,
                                             estimate_columns, mean_series,
@@ -24,7 +24,7 @@ from roledrake.experiments.claims import (FIGURES, ClaimRow,
                                           sensitivity_table,
                                           verdict_rules, weight_sweep)
 from roledrake.experiments.mechanism import SWITCH_WINDOW_STEPS
-from roledrake.experiments.plan import (SERIES_EPISODES, Plan, Study,
+from roledrake.experiments.plan import (SERIES_EPISODES, STUDIED, Plan, Study,
                                         run_study, study_cost)
 from roledrake.experiments.presets import TASK_NAMES, Preset
 from roledrake.experiments.why import greedy_table, learning_table
@@ -36,7 +36,8 @@ from roledrake.output.progress import Progress
 from roledrake.experiments.stats import bootstrap_ci
 from roledrake.sweep import worker_pool
 
-ALGORITHM_LABELS = {"crisp": "crisp table", "fuzzy": "fuzzy rules"}
+ALLOCATOR_LABELS = {AllocatorKind.Q_LEARNING: "crisp table",
+                    AllocatorKind.FUZZY_Q: "fuzzy rules"}
 # Samples (100 Hz) per bin of the time-series figures.
 BIN_SAMPLES = 10
 
@@ -52,15 +53,15 @@ def markdown_table(rows: List[Dict[str, object]]) -> str:
 
 
 def _groups(study: Study):
-    """(task, algorithm, learning specs) of the main study."""
+    """(task, allocator, learning specs) of the main study."""
     plan = study.plan
-    return [(task, algorithm, [plan.learn(cell, algorithm)
-                               for cell in plan.cells(task, algorithm)])
-            for algorithm, task in plan.main_groups()]
+    return [(task, allocator, [plan.learn(cell, allocator)
+                               for cell in plan.cells(task, allocator)])
+            for allocator, task in plan.main_groups()]
 
 
-def _label(task: str, algorithm: str, n: int) -> str:
-    return f"{TASK_NAMES[task]}, {ALGORITHM_LABELS[algorithm]} (n={n})"
+def _label(task: str, allocator: str, n: int) -> str:
+    return f"{TASK_NAMES[task]}, {ALLOCATOR_LABELS[allocator]} (n={n})"
 
 
 BAND_NOTE = "95 % bootstrap interval over runs (none with one run)"
@@ -70,7 +71,7 @@ def _best_fixed_role(study: Study, task: str, name: str):
     """(role, mean of the per-episode figure ``name``, runs) of the fixed
     role with the lowest mean OES on the crisp cells of ``task``."""
     cells = study.plan.cells(task)
-    _, fixed = fixed_vs_learned(study, cells, AllocatorAlgorithm.CRISP)
+    _, fixed = fixed_vs_learned(study, cells, AllocatorKind.Q_LEARNING)
     role = min(fixed, key=lambda r: np.mean(fixed[r]))
     values = [window_mean(episode_values(study[study.plan.fixed(cell, role)],
                                          name),
@@ -86,7 +87,7 @@ def episode_figure(study: Study, out: Path, name: str, stem: str,
     the note of a panel without values; with ``reference`` the best fixed
     role's mean is drawn as a dashed line."""
     rows, panels = [], {}
-    for task, algorithm, specs in _groups(study):
+    for task, allocator, specs in _groups(study):
         values = curves(study, specs, name)
         mean, low, high = estimate_columns(values)
         episodes = np.arange(1, values.shape[1] + 1)
@@ -98,9 +99,9 @@ def episode_figure(study: Study, out: Path, name: str, stem: str,
         panel = panels.setdefault(task, Panel(
             TASK_NAMES[task], "installation (episode)", ylabel,
             lines=lines, empty=empty, integer_x=True))
-        panel.bands[_label(task, algorithm, len(specs))] = (
+        panel.bands[_label(task, allocator, len(specs))] = (
             episodes, mean, low, high)
-        rows += [{"task": task, "algorithm": algorithm, "episode": e,
+        rows += [{"task": task, "allocator": STUDIED[allocator], "episode": e,
                   "mean": m, "ci_low": lo, "ci_high": hi, "n": len(specs)}
                  for e, m, lo, hi in zip(episodes, mean, low, high)]
     plot_panels(list(panels.values()), out / f"{stem}.png", title,
@@ -113,7 +114,7 @@ def series_figure(study: Study, out: Path, name: str, stem: str,
     """Mean over the last five installations against time (Figs. 10, 11);
     the curve stops where fewer than half the runs are still going."""
     rows, panels = [], {}
-    for task, algorithm, specs in _groups(study):
+    for task, allocator, specs in _groups(study):
         per_run = [mean_series(study[spec], name) for spec in specs]
         length = max(row.size for row in per_run)
         matrix = np.full((len(per_run), length), np.nan)
@@ -131,10 +132,10 @@ def series_figure(study: Study, out: Path, name: str, stem: str,
         time_axis = (np.flatnonzero(running) + 0.5) * BIN_SAMPLES * 0.01
         panel = panels.setdefault(task, Panel(
             TASK_NAMES[task], "time (s)", ylabel, ylim=ylim))
-        panel.bands[_label(task, algorithm, len(specs))] = (
+        panel.bands[_label(task, allocator, len(specs))] = (
             time_axis, mean, low, high)
-        rows += [{"task": task, "algorithm": algorithm, "time_s": f"{t:.2f}",
-                  "mean": m, "ci_low": lo, "ci_high": hi}
+        rows += [{"task": task, "allocator": STUDIED[allocator],
+                  "time_s": f"{t:.2f}", "mean": m, "ci_low": lo, "ci_high": hi}
                  for t, m, lo, hi in zip(time_axis, mean, low, high)]
     plot_panels(list(panels.values()), out / f"{stem}.png", title,
                 "last 5 installations averaged per run, in 0.1 s bins; mean "
@@ -146,20 +147,20 @@ def fixed_figure(study: Study, out: Path) -> None:
     """Fig. 12: OES of each fixed role and of the learned policies."""
     rows, panels = [], {}
     plan = study.plan
-    for algorithm, task in plan.main_groups():
-        cells = plan.cells(task, algorithm)
-        learned, fixed = fixed_vs_learned(study, cells, algorithm)
+    for allocator, task in plan.main_groups():
+        cells = plan.cells(task, allocator)
+        learned, fixed = fixed_vs_learned(study, cells, allocator)
         panel = panels.setdefault(task, Panel(
             TASK_NAMES[task], "role", "OES per installation (lower is "
             "better)"))
         entries = {f"fixed {role:g}": values
                    for role, values in fixed.items()}
-        entries[f"learned ({ALGORITHM_LABELS[algorithm]})"] = learned
+        entries[f"learned ({ALLOCATOR_LABELS[allocator]})"] = learned
         for label, values in entries.items():
             estimate = bootstrap_ci(values)
             panel.bars[label] = (estimate.mean, estimate.low,
                                  estimate.high)
-            rows.append({"task": task, "cells": algorithm,
+            rows.append({"task": task, "cells": STUDIED[allocator],
                          "role": label, "mean": estimate.mean,
                          "ci_low": estimate.low,
                          "ci_high": estimate.high, "n": estimate.n})
@@ -207,8 +208,8 @@ def weights_figure(study: Study, out: Path) -> None:
 
 # What a run of the study is, beside its seed and weights: the fields that
 # differ from its task's defaults, other than these.
-_RUN_FIELDS = ("seed", "episodes", "operator.variant", "learning.algorithm",
-               "learning.mode", "learning.fixed_role", "metrics.w1",
+_RUN_FIELDS = ("seed", "episodes", "operator.variant", "allocator.kind",
+               "learning.frozen", "learning.fixed_role", "metrics.w1",
                "metrics.w2", "task.time_limit", "visualization.record")
 
 
@@ -225,11 +226,10 @@ def runs_rows(study: Study) -> List[Dict[str, object]]:
             scenario_fields(scenario).items()
             if field not in _RUN_FIELDS and value != defaults.get(field))
         learning = scenario.learning
-        run = {"task": task, "algorithm": learning.algorithm,
-               "mode": learning.mode,
+        kind = scenario.allocator.kind
+        run = {"task": task, "allocator": kind, "frozen": learning.frozen,
                "fixed_role": (learning.fixed_role
-                              if learning.mode == LearningMode.FIXED
-                              else ""),
+                              if kind == AllocatorKind.FIXED else ""),
                "operator_variant": scenario.operator.variant,
                "seed": scenario.seed, "w1": scenario.metrics.w1,
                "other_settings": other}
@@ -244,7 +244,7 @@ def runs_rows(study: Study) -> List[Dict[str, object]]:
                          "mean_alpha_1": episode["mean_alpha"],
                          "status": episode["status"]})
     rows.sort(key=lambda row: tuple(str(row[k]) for k in (
-        "task", "mode", "algorithm", "operator_variant", "other_settings",
+        "task", "allocator", "frozen", "operator_variant", "other_settings",
         "w1", "fixed_role", "seed")) + (row["episode"],))
     return rows
 
@@ -255,7 +255,7 @@ def claims_markdown(rows: Sequence[ClaimRow], preset: Preset,
     table = markdown_table([
         {"claim": f"{r.claim} ({r.figure})" if r.figure else str(r.claim),
          "task": r.task,
-         "allocator": r.algorithm, "runs": r.n, "paper": r.statement,
+         "allocator": r.allocator, "runs": r.n, "paper": r.statement,
          "measured (mean [95 % CI])": r.measured, "verdict": r.verdict}
         for r in rows])
     rules = "\n".join(

@@ -78,7 +78,7 @@ def run(scenario: Scenario, episodes: int,
 
 def fixed(role: float) -> List[str]:
     """Overrides that hold alpha_1 at ``role``."""
-    return ["learning.mode=fixed", f"learning.fixed_role={role}"]
+    return ["allocator.kind=fixed", f"learning.fixed_role={role}"]
 
 
 def means(results: Sequence[EpisodeResult]) -> Dict[str, float]:

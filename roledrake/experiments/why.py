@@ -9,13 +9,13 @@ from typing import Dict, List
 
 import numpy as np
 
-from roledrake.config import AllocatorAlgorithm
+from roledrake.config import AllocatorKind
 from roledrake.experiments.analysis import (episode_values, jerk_share,
                                             window_mean, window_text,
                                             windows)
 from roledrake.experiments.claims import fixed_vs_learned
 from roledrake.experiments.mechanism import SWITCH_WINDOW_STEPS
-from roledrake.experiments.plan import Study
+from roledrake.experiments.plan import STUDIED, Study
 from roledrake.experiments.presets import TASK_NAMES
 from roledrake.experiments.stats import bootstrap_ci, geometric_mean_ci
 from roledrake.systems.metrics import scored_columns
@@ -38,15 +38,15 @@ def greedy_table(study: Study) -> List[Dict[str, str]]:
                                   ).scenario.learning.period
     window_ms = SWITCH_WINDOW_STEPS * period_ms
     rows = []
-    for algorithm, task in plan.main_groups():
-        cells = plan.cells(task, algorithm)
-        replays = [study.replays[algorithm, cell] for cell in cells
-                   if (algorithm, cell) in study.replays]
+    for allocator, task in plan.main_groups():
+        cells = plan.cells(task, allocator)
+        replays = [study.replays[allocator, cell] for cell in cells
+                   if (allocator, cell) in study.replays]
         if not replays:
             continue
-        _, fixed = fixed_vs_learned(study, cells, algorithm)
+        _, fixed = fixed_vs_learned(study, cells, allocator)
         best = min(fixed, key=lambda role: np.mean(fixed[role]))
-        frozen = [plan.frozen(cell, algorithm) for cell in cells]
+        frozen = [plan.frozen(cell, allocator) for cell in cells]
         best_fixed = [plan.fixed(cell, best) for cell in cells]
         greedy_oes = [episode_values(study[s], "oes")[0] for s in frozen]
 
@@ -59,7 +59,7 @@ def greedy_table(study: Study) -> List[Dict[str, str]]:
 
         _, tjerk_name = scored_columns(frozen[0].scenario.metrics)
         rows.append({
-            "task": TASK_NAMES[task], "allocator": algorithm,
+            "task": TASK_NAMES[task], "allocator": STUDIED[allocator],
             "runs": str(len(replays)),
             "role switches per learning step": _text(figure("switch_rate")),
             "crisp state changes per learning step":
@@ -102,7 +102,7 @@ def learning_table(study: Study) -> List[Dict[str, str]]:
     for cell, trace in study.traces.items():
         first, last, _ = windows(plan.preset.episodes)
         row = {"task": TASK_NAMES[cell.task],
-               "allocator": AllocatorAlgorithm.CRISP.value,
+               "allocator": STUDIED[AllocatorKind.Q_LEARNING],
                "operator, seed": f"{cell.variant}, {cell.seed}"}
         for label, values in (
                 ("crisp state changes per step", trace.state_change_rate),

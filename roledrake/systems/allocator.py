@@ -17,7 +17,7 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, EventStatus, LeafSystem
 
 from roledrake.config import (MIN_HUMAN_ROLE, ActionForm, Exploration,
-                              LearningConfig, LearningMode, UpdateRule)
+                              LearningConfig, UpdateRule)
 
 # The episode bookkeeping both allocators share, at the head of their
 # episode state: whether a first step has been taken, the cost at the last
@@ -62,7 +62,7 @@ class TabularRoleAllocator(LeafSystem):
     and the Q-table (num_states x columns), held as Drake state.
 
     Args:
-        config: actions, exploration and mode.
+        config: actions, exploration and ``frozen``.
         num_states: rows of the Q-table.
         num_columns: its columns (default: one per action).
         initial_q: Q before learning, num_states x columns (default: 0).
@@ -72,25 +72,23 @@ class TabularRoleAllocator(LeafSystem):
                  num_columns: Optional[int] = None,
                  initial_q: Optional[np.ndarray] = None):
         super().__init__()
-        self._mode = LearningMode.parse(config.mode, "learning.mode")
+        self._learns = not config.frozen
         self._update_rule = UpdateRule.parse(config.update_rule,
                                              "learning.update_rule")
         exploration = Exploration.parse(config.exploration,
                                         "learning.exploration")
         self._actions = np.asarray(config.actions, dtype=float)
-        roles = np.append(self._actions, config.fixed_role)
-        if not np.all((roles >= MIN_HUMAN_ROLE) & (roles <= 1.0)):
+        if not np.all((self._actions >= MIN_HUMAN_ROLE)
+                      & (self._actions <= 1.0)):
             raise ValueError(f"learning.actions: every role alpha_1 must lie "
-                             f"in [{MIN_HUMAN_ROLE}, 1] (got {roles})")
+                             f"in [{MIN_HUMAN_ROLE}, 1] (got {self._actions})")
         self._config = config
         self.num_states = num_states
         self._initial_action = int(np.flatnonzero(
             np.isclose(self._actions, config.initial_role))[0])
         self._epsilon = (config.epsilon
                          if exploration is Exploration.EPSILON_GREEDY else 0.0)
-        self._initial_role = (config.fixed_role
-                              if self._mode is LearningMode.FIXED
-                              else config.initial_role)
+        self._initial_role = config.initial_role
         self._columns = (self._actions.size if num_columns is None
                          else num_columns)
         self._q = self.DeclareDiscreteState(
@@ -130,9 +128,8 @@ class TabularRoleAllocator(LeafSystem):
         shared = np.zeros(_OWN)
         shared[_ROLE] = self._initial_role
         self._episode = self.DeclareDiscreteState(np.append(shared, own))
-        if self._mode is not LearningMode.FIXED:
-            self.DeclarePeriodicDiscreteUpdateEvent(self._config.period, 0.0,
-                                                    self._step)
+        self.DeclarePeriodicDiscreteUpdateEvent(self._config.period, 0.0,
+                                                self._step)
         self.DeclareVectorOutputPort(
             "alpha", 1, self._calc_alpha,
             prerequisites_of_calc={self.discrete_state_ticket(self._episode)})
@@ -185,7 +182,7 @@ class QLearningRoleAllocator(TabularRoleAllocator):
 
     Args:
         config: actions, learning rate, discount, rules, action form and
-            mode.
+            ``frozen``.
         num_states: size of the fuzzy state space (625 in the paper).
     """
 
@@ -251,7 +248,7 @@ class QLearningRoleAllocator(TabularRoleAllocator):
         u_explore, u_pick = uniform
         a_next = choose_action(q_next, u_explore, u_pick, self._epsilon)
         assert 0 <= a_next < columns, a_next  # alpha_1 stays an action
-        if self._mode is LearningMode.LEARN:
+        if self._learns:
             reward = -(cost - episode[_LAST_COST])
             s, a = int(episode[_LAST_STATE]), int(episode[_LAST_ACTION])
             refused = self._learn_entry(

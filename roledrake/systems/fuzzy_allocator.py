@@ -27,7 +27,7 @@ from typing import Tuple
 
 import numpy as np
 
-from roledrake.config import LearningConfig, LearningMode, UpdateRule
+from roledrake.config import LearningConfig, UpdateRule
 from roledrake.systems.allocator import (_LAST_COST, _OWN, _ROLE, _STARTED,
                                          TabularRoleAllocator, choose_action)
 from roledrake.systems.fuzzy import crisp_state
@@ -70,7 +70,7 @@ class FuzzyQLearningRoleAllocator(TabularRoleAllocator):
         alpha: the human's role alpha_1 (1), continuous in [min A, max A].
 
     Args:
-        config: actions, learning rate, discount, rules and mode.
+        config: actions, learning rate, discount, rules and ``frozen``.
         num_signals: signals of the fuzzy state (the paper's 4).
         num_sets: triangular sets per signal (the paper's 5).
     """
@@ -127,7 +127,7 @@ class FuzzyQLearningRoleAllocator(TabularRoleAllocator):
                 choose_action(q[rule], uniform[2 * k], uniform[2 * k + 1],
                               self._epsilon)
                 for k, rule in enumerate(rules)], dtype=int)
-            if self._mode is LearningMode.LEARN:
+            if self._learns:
                 q = self._update(q, episode, cost, rules, strengths, actions)
                 if not np.isfinite(q).all():
                     return self._refuse(context, "non-finite: role_allocator"

@@ -21,7 +21,7 @@ import math
 import numpy as np
 
 from roledrake.config import (FEATURE_NAMES, FuzzyConfig, LearningConfig,
-                              LearningMode, RoleLearnerConfig)
+                              RoleLearnerConfig)
 from roledrake.systems.allocator import (_LAST_COST, _OWN, _ROLE, _STARTED,
                                          TabularRoleAllocator, choose_action)
 from roledrake.systems.fuzzy import FuzzyStateEncoder
@@ -47,7 +47,7 @@ class RoleLearner(TabularRoleAllocator):
 
     Args:
         config: this learner's settings.
-        learning: actions, initial role, period, mode, update rule and
+        learning: actions, initial role, period, ``frozen``, update rule and
             exploration.
         fuzzy: the ranges of the features.
     """
@@ -98,7 +98,7 @@ class RoleLearner(TabularRoleAllocator):
             q_next = q[s_next * columns:(s_next + 1) * columns]
             a_next = choose_action(q_next, uniform[0], uniform[1],
                                    self._epsilon)
-            if self._mode is LearningMode.LEARN:
+            if self._learns:
                 s, a = int(episode[_LAST_STATE]), int(episode[_LAST_ACTION])
                 moved = abs(role_index - (s % self._roles.size))
                 reward = (-(cost - episode[_LAST_COST])

@@ -17,7 +17,7 @@ credit where the role acted:
 * after the installation, the outcome of each zone visited updates that
   zone's mean cost of the role (the learned state: mean cost and count
   per zone and role).
-* learning (``learning.mode: learn``): in every zone every role is tried
+* learning (``learning.frozen: false``): in every zone every role is tried
   ``zone_bandit.tries`` times, least tried first, the zones in orders
   shifted against each other so that their tries do not pair up; after
   that, the role of the lowest mean cost, whose mean goes on being
@@ -33,7 +33,7 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, EventStatus, LeafSystem
 
 from roledrake.config import (FEATURE_NAMES, FuzzyConfig, LearningConfig,
-                              LearningMode, ZoneBanditConfig)
+                              ZoneBanditConfig)
 
 # Episode state: started (0/1), cost at the last step, the current role,
 # the current zone, then per zone the action index chosen (-1: none yet)
@@ -55,14 +55,14 @@ class ZoneBandit(LeafSystem):
 
     Args:
         config: the number of tries of each role in each zone.
-        learning: actions, initial role, period and mode.
+        learning: actions, initial role, period and ``frozen``.
         fuzzy: the number of sets per signal (the zones).
     """
 
     def __init__(self, config: ZoneBanditConfig, learning: LearningConfig,
                  fuzzy: FuzzyConfig):
         super().__init__()
-        self._mode = LearningMode.parse(learning.mode, "learning.mode")
+        self._learns = not learning.frozen
         self._actions = np.asarray(learning.actions, dtype=float)
         self._zones = fuzzy.sets_per_signal
         self._tries = config.tries
@@ -96,7 +96,7 @@ class ZoneBandit(LeafSystem):
         ends)."""
         table = context.get_discrete_state(self._table).get_value().reshape(
             2 * self._zones, self._actions.size).copy()
-        if self._mode is not LearningMode.LEARN:
+        if not self._learns:
             return table
         episode = context.get_discrete_state(self._episode).get_value()
         means, counts = table[:self._zones], table[self._zones:]
@@ -132,7 +132,7 @@ class ZoneBandit(LeafSystem):
             2 * self._zones, self._actions.size)
         means, counts = table[zone], table[self._zones + zone]
         size = self._actions.size
-        if self._mode is LearningMode.LEARN and counts.min() < self._tries:
+        if self._learns and counts.min() < self._tries:
             # Least tried first; among those, zone z starts its order at
             # action 2 z, so that neighbouring zones do not pair up.
             order = [(counts[a], (a - 2 * zone) % size) for a in range(size)]

@@ -66,7 +66,7 @@ class SavedRun:
 _FIGURES = ("thf", "tjerk", "oes", "mean_alpha", "max_tracking_error",
             "thf_integral", "tjerk_integral", "overshoot", "time_outside")
 _NORMAL = ("reached", "time limit")
-POLICY_KEYS = ("q_table", "actions", "algorithm", "episodes_done",
+POLICY_KEYS = ("q_table", "actions", "allocator", "episodes_done",
                "format_version")
 # Bytes of one array of policy.npz at most: a Q-table holds at most 10^6
 # entries (the config's bound), 8 MB of float64.
@@ -274,7 +274,7 @@ def _read_policy(path: Path, manifest, scenario: Scenario,
                           "roledrake does not read")
         _refuse(path, f"is damaged ({type(error).__name__})")
     scalars = {"format_version": "iu", "episodes_done": "iu",
-               "algorithm": "U"}
+               "allocator": "U"}
     for key, kinds in scalars.items():
         if arrays[key].shape != () or arrays[key].dtype.kind not in kinds:
             _refuse(path, f"{key} must be a single "
@@ -282,9 +282,10 @@ def _read_policy(path: Path, manifest, scenario: Scenario,
     if int(arrays["format_version"]) != POLICY_FORMAT:
         _refuse(path, f"is of format {int(arrays['format_version'])}, not "
                       f"{POLICY_FORMAT}")
-    if str(arrays["algorithm"]) != str(scenario.learning.algorithm):
-        _refuse(path, f"algorithm {str(arrays['algorithm'])!r} is not "
-                      f"scenario.yaml's {str(scenario.learning.algorithm)!r}")
+    if str(arrays["allocator"]) != scenario.allocator.kind:
+        _refuse(path, f"allocator {str(arrays['allocator'])!r} is not "
+                      f"scenario.yaml's allocator.kind "
+                      f"{scenario.allocator.kind!r}")
     if int(arrays["episodes_done"]) != episodes:
         _refuse(path, f"episodes_done is {int(arrays['episodes_done'])}, "
                       f"but episodes.csv holds {episodes} episodes")

@@ -60,7 +60,7 @@ RUN_FILES = ("episodes.csv", "last_episode.csv", "summary.json",
 # values (the default run, 30 arm installations of about 7 s, holds about
 # 0.33 million).
 SERIES_AUTO_LIMIT = 2_000_000
-POLICY_FORMAT = 1
+POLICY_FORMAT = 2
 # Vector series and their units, as in EpisodeResult.series.
 VECTOR_SERIES = (("f_h", "N"), ("position", "m"),
                   ("desired_position", "m"), ("jerk", "m_s3"))
@@ -116,14 +116,14 @@ def all_series_csv(results: Sequence[EpisodeResult]) -> bytes:
 def policy_npz(scenario: Scenario, q_table: np.ndarray,
                episodes_done: int) -> bytes:
     """The learned policy as ``.npz`` bytes: ``q_table`` (fuzzy states x
-    actions), ``actions`` (the alpha_1 of each action), ``algorithm``,
-    ``episodes_done`` and ``format_version``; ``numpy.load`` reads it
-    without roledrake."""
+    actions), ``actions`` (the alpha_1 of each action), ``allocator``
+    (``allocator.kind``), ``episodes_done`` and ``format_version``;
+    ``numpy.load`` reads it without roledrake."""
     buffer = io.BytesIO()
     np.savez_compressed(
         buffer, q_table=np.asarray(q_table, dtype=float),
         actions=np.asarray(scenario.learning.actions, dtype=float),
-        algorithm=np.array(str(scenario.learning.algorithm)),
+        allocator=np.array(str(scenario.allocator.kind)),
         episodes_done=np.array(episodes_done),
         format_version=np.array(POLICY_FORMAT))
     return buffer.getvalue()

@@ -168,20 +168,18 @@ def test_a_resume_of_another_configuration_is_refused(tmp_path,
     assert _units(out) == before
 
 
-# Smaller than tiny, for a quick test: one seed, two weights, no fuzzy
-# allocator and no sensitivity setting, 0.6 s installations.
+# Smaller than tiny, with a unit of every kind it has (crisp and fuzzy
+# learning runs, weights, a sensitivity setting, the oracle): one seed,
+# two weights, 0.6 s installations.
 REDUCED = dataclasses.replace(
     PRESETS["tiny"], name="reduced", seeds={"one_dof": (0,)},
-    fuzzy_seeds={"one_dof": ()}, w1_values=(0.0, 1.0), sensitivity=(),
-    sensitivity_seeds=(), time_limit=0.6)
+    w1_values=(0.0, 1.0), sensitivity_seeds=(0,), time_limit=0.6)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("preset", [
-    REDUCED, pytest.param(PRESETS["tiny"], marks=pytest.mark.slow)],
-    ids=["reduced", "tiny"])
 def test_an_interrupted_reproduction_resumes_to_the_uninterrupted_files(
-        tmp_path, monkeypatch, capsys, preset):
+        tmp_path, monkeypatch, capsys):
+    preset = REDUCED
     command = f"roledrake reproduce --preset {preset.name}"
     every, whole = _whole(
         tmp_path, monkeypatch, capsys,

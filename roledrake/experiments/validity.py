@@ -33,6 +33,7 @@ from roledrake.config import (FEATURE_NAMES, FilterKind, Scenario,
                               load_scenario)
 from roledrake.output.results import EpisodeResult
 from roledrake.runner import EpisodeRunner
+from roledrake.sweep import worker_pool
 from roledrake.experiments.stats import (Estimate, bootstrap_ci, mean_ci,
                                          ratio_of_means_ci)
 from roledrake.systems.fuzzy import FuzzyStateEncoder
@@ -103,40 +104,60 @@ class TimeStepRow:
                            for v in values.values())
 
 
+def _time_step_run(task: str, readings: Sequence[str],
+                   overrides: Sequence[str], episodes: int, seed: int,
+                   log_features: bool):
+    """Mean figures (:func:`means`) of one run, and its fuzzy features
+    when ``log_features`` (else None): one unit of
+    :func:`time_step_table`, run in a worker."""
+    signals = [] if log_features else None
+    results = run(scenario_for(task, readings, overrides, seed), episodes,
+                  signals)
+    return means(results), signals
+
+
 def time_step_table(task: str, readings: Sequence[str], fixed_episodes: int,
                     learning_episodes: int, seed: int = 0,
                     keep: Dict[float, List[np.ndarray]] = None,
                     extra: Sequence[str] = (),
-                    learning_seeds: Sequence[int] = ()) -> List[TimeStepRow]:
+                    learning_seeds: Sequence[int] = (),
+                    workers: int = 2) -> List[TimeStepRow]:
     """One row per fixed role and one for a learning run, under
     ``readings`` and ``extra``; the learning row is the mean over the
     runs of ``learning_seeds`` (default: ``seed`` alone), since a
     learner's choices, discontinuous in its inputs, part ways between
     time steps within one run. ``keep``, when given, receives the first
-    learning run's fuzzy features (:func:`run`) by time step."""
+    learning run's fuzzy features (:func:`run`) by time step. The runs
+    are independent and go to a pool of ``workers`` processes."""
     policies = [(f"fixed {role}", fixed(role), fixed_episodes)
                 for role in FIXED_ROLES]
     policies.append((f"learning ({learning_episodes} ep.)", [],
                      learning_episodes))
+    with worker_pool(workers) as pool:
+        futures = {}
+        for name, overrides, episodes in policies:
+            seeds = ((learning_seeds or (seed,)) if not overrides
+                     else (seed,))
+            for h in TIME_STEPS:
+                for index, run_seed in enumerate(seeds):
+                    # Only the learning run has features to log (a fixed
+                    # role builds none).
+                    futures[name, h, index] = pool.submit(
+                        _time_step_run, task, readings,
+                        [*extra, *overrides, f"time_step={h}"], episodes,
+                        run_seed, not overrides)
+        done = {unit: future.result() for unit, future in futures.items()}
     rows = []
-    for name, overrides, episodes in policies:
+    for name, overrides, _ in policies:
         thf, tjerk = {}, {}
-        seeds = (learning_seeds or (seed,)) if not overrides else (seed,)
         for h in TIME_STEPS:
-            figures = []
-            for index, run_seed in enumerate(seeds):
-                # Only the learning run has features to log (a fixed role
-                # builds none).
-                signals = None if overrides else []
-                results = run(scenario_for(task, readings, [
-                    *extra, *overrides, f"time_step={h}"], run_seed),
-                    episodes, signals)
-                figures.append(means(results))
-                if keep is not None and not overrides and index == 0:
-                    keep[h] = signals
+            figures = [figures for (policy, step, _), (figures, _) in
+                       done.items() if policy == name and step == h]
             thf[h], tjerk[h] = (
                 float(np.mean([f[key] for f in figures]))
                 for key in ("thf_integral", "tjerk_integral"))
+            if keep is not None and not overrides:
+                keep[h] = done[name, h, 0][1]
         rows.append(TimeStepRow(name, thf, tjerk))
     return rows
 
@@ -175,10 +196,12 @@ def noise_share(task: str, readings: Sequence[str], episodes: int,
                 ) -> NoiseShare:
     """How much the force noise multiplies TJerk, over ``episodes``
     installations of a fixed role (``extra``: further overrides, e.g.
-    :data:`FILTER_OFF`)."""
-    on = tjerk_values(task, readings, episodes, extra, role, seed)
-    off = tjerk_values(task, readings, episodes, [*extra, *NOISE_OFF], role,
-                       seed)
+    :data:`FILTER_OFF`). The two sets of runs go to two processes."""
+    with worker_pool(2) as pool:
+        on, off = (pool.submit(tjerk_values, task, readings, episodes,
+                               overrides, role, seed)
+                   for overrides in (extra, [*extra, *NOISE_OFF]))
+        on, off = on.result(), off.result()
     return NoiseShare(on, off, ratio_of_means_ci(on, off))
 
 

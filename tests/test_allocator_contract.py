@@ -63,7 +63,7 @@ def test_a_user_allocator_runs_through_the_command_and_a_sweep(
         user_path, tmp_path):
     out = tmp_path / "run"
     subprocess.run(
-        [sys.executable, "-m", "roledrake.app.cli", "run", "--task", "one_dof",
+        [sys.executable, "-m", "roledrake", "run", "--task", "one_dof",
          "--episodes", "2", "--seed", "3", "--quiet", "--out", str(out),
          *(arg for item in SHORT + THRESHOLD for arg in ("--set", item))],
         check=True, capture_output=True, cwd=tmp_path)
@@ -116,7 +116,7 @@ def test_an_alpha_leaving_the_range_stops_the_episode(user_path):
 def test_the_command_names_the_field_of_a_broken_allocator(user_path,
                                                            tmp_path):
     done = subprocess.run(
-        [sys.executable, "-m", "roledrake.app.cli", "run", "--task", "one_dof",
+        [sys.executable, "-m", "roledrake", "run", "--task", "one_dof",
          "--quiet", "--out", str(tmp_path / "run"), "--set",
          "allocator.kind=broken_allocators:unknown_input"],
         capture_output=True, text=True, cwd=tmp_path)

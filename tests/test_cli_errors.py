@@ -78,7 +78,7 @@ def test_a_user_error_is_one_line_and_exit_2(files, capsys, argv, problem):
 
 def test_a_corrupt_checkpoint_in_a_real_process(files):
     result = subprocess.run(
-        [sys.executable, "-m", "roledrake.app.cli", "run", *QUICK,
+        [sys.executable, "-m", "roledrake", "run", *QUICK,
          "--checkpoint", str(files / "corrupt.ckpt"), "--resume"],
         capture_output=True, text=True)
     assert result.returncode == 2

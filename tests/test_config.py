@@ -99,7 +99,7 @@ def test_a_removed_learning_field_is_refused_naming_its_successor(
     for source in (["--config", str(path)],
                    ["--set", f"learning.{key}={value}"]):
         result = subprocess.run(
-            [sys.executable, "-m", "roledrake.app.cli", "run", *source,
+            [sys.executable, "-m", "roledrake", "run", *source,
              "--out", str(tmp_path / "out")], capture_output=True, text=True)
         assert result.returncode == 2
         lines = result.stderr.strip().splitlines()
@@ -111,7 +111,7 @@ def test_a_removed_learning_field_is_refused_naming_its_successor(
 
 def test_cli_prints_one_line_and_no_traceback(tmp_path):
     result = subprocess.run(
-        [sys.executable, "-m", "roledrake.app.cli", "run", "--set",
+        [sys.executable, "-m", "roledrake", "run", "--set",
          "metrics.w2=0.9", "--out", str(tmp_path / "out")],
         capture_output=True, text=True)
     assert result.returncode == 2

@@ -89,7 +89,7 @@ def test_arm_learning_run_tracks_the_admittance_command(operator, tolerance):
 def test_cli_run_writes_results(tmp_path):
     out = tmp_path / "out"
     completed = subprocess.run(
-        [sys.executable, "-m", "roledrake.app.cli", "run", "--task", "one_dof",
+        [sys.executable, "-m", "roledrake", "run", "--task", "one_dof",
          "--episodes", "2", "--no-record", "--quiet", "--out", str(out)],
         capture_output=True, text=True, timeout=600)
     assert completed.returncode == 0, completed.stderr
@@ -111,7 +111,7 @@ def test_cli_run_writes_results(tmp_path):
 def test_cli_run_records_html(tmp_path):
     out = tmp_path / "out"
     completed = subprocess.run(
-        [sys.executable, "-m", "roledrake.app.cli", "run", "--task", "one_dof",
+        [sys.executable, "-m", "roledrake", "run", "--task", "one_dof",
          "--episodes", "1", "--set", "task.time_limit=1.0", "--quiet",
          "--out", str(out)], capture_output=True, text=True, timeout=600)
     assert completed.returncode == 0, completed.stderr

@@ -123,7 +123,7 @@ def test_an_episode_switches_at_the_phase_boundaries():
 
 def test_cli_refuses_a_bad_schedule_in_one_line(tmp_path):
     result = subprocess.run(
-        [sys.executable, "-m", "roledrake.app.cli", "run", "--task", "one_dof",
+        [sys.executable, "-m", "roledrake", "run", "--task", "one_dof",
          "--set", "allocator.kind=schedule", "--set",
          "learning.schedule=[0.4, 0.4, 1.5]", "--out", str(tmp_path / "o")],
         capture_output=True, text=True)

@@ -77,7 +77,7 @@ def tiny_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("reproduction")
     (out / "notes.txt").write_text("the user's own file")
     completed = subprocess.run(
-        [sys.executable, "-m", "roledrake.app.cli", "reproduce", "--preset",
+        [sys.executable, "-m", "roledrake", "reproduce", "--preset",
          "tiny", "--workers", "2", "--out", str(out)],
         # A hang guard, not a speed target: the tiny preset is documented
         # at under a minute on idle cores and took 3-7 min on a loaded

@@ -31,7 +31,7 @@ def test_a_killed_run_resumes_bit_for_bit(tmp_path):
                  "--checkpoint", str(tmp_path / "whole.ckpt"))
     checkpoint = tmp_path / "killed.ckpt"
     process = subprocess.Popen(
-        [sys.executable, "-m", "roledrake.app.cli", *RUN, "--episodes",
+        [sys.executable, "-m", "roledrake", *RUN, "--episodes",
          str(EPISODES), "--checkpoint", str(checkpoint), "--out",
          str(tmp_path / "killed")], stderr=subprocess.DEVNULL)
     done = 0

@@ -191,11 +191,16 @@ def test_load_and_evaluate_round_trip_bit_for_bit(tmp_path, capsys):
         assert row["status"] == episode["status"]
 
 
+# More episodes than a run finishes before the signal lands, however
+# slowly this test reads its output.
+PLANNED = 100_000
+
+
 @pytest.mark.slow
 def test_ctrl_c_keeps_the_completed_episodes_marked_partial(tmp_path):
     out = tmp_path / "interrupted"
     process = subprocess.Popen(
-        [sys.executable, "-m", "roledrake.app.cli", *RUN, "--episodes", "300",
+        [sys.executable, "-m", "roledrake", *RUN, "--episodes", str(PLANNED),
          "--out", str(out)],
         stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
     # Without --quiet, one line per episode; not a terminal: no bar.
@@ -213,9 +218,9 @@ def test_ctrl_c_keeps_the_completed_episodes_marked_partial(tmp_path):
     assert "\r" not in stderr and "it/s" not in stderr
     summary = json.loads((out / "summary.json").read_text())
     done = summary["episodes"]
-    assert summary["partial"] is True and 2 <= done < 300
-    assert summary["episodes_planned"] == 300
-    assert f"PARTIAL: interrupted after {done} of 300" in stdout
+    assert summary["partial"] is True and 2 <= done < PLANNED
+    assert summary["episodes_planned"] == PLANNED
+    assert f"PARTIAL: interrupted after {done} of {PLANNED}" in stdout
     assert len(load(out).episodes) == done
     # The episodes kept are those of an uninterrupted run that long.
     whole = tmp_path / "whole"

@@ -166,12 +166,15 @@ class EpisodeRunner:
                                    / scenario.time_step)
         self._totals = self.system.metrics.totals_view(self._metrics_context)
         # The admittance's own stop (unsafe role, divergence), if it has
-        # one to report (the plain one stops the simulator itself).
+        # one to report (the plain one stops the simulator itself); the
+        # optimised one's from a live view of its state.
         admittance = self.system.admittance
+        watch = getattr(admittance, "stop_watch", None)
         reason = getattr(admittance, "stop_reason", None)
         admittance_context = admittance.GetMyContextFromRoot(root)
         self._admittance_stop = (
-            (lambda: reason(admittance_context)) if reason is not None
+            watch(admittance_context) if watch is not None
+            else (lambda: reason(admittance_context)) if reason is not None
             else (lambda: None))
         self._episode: Optional[int] = None
         self._status: Optional[str] = None

@@ -47,7 +47,7 @@ in the same order, so with K_d = 0 a 1-DOF run is bit-identical to it.
 from __future__ import annotations
 
 import math
-from typing import Optional
+from typing import Callable, Optional
 
 import numpy as np
 from pydrake.symbolic import (Expression, MakeVectorVariable, Variable,
@@ -180,7 +180,20 @@ class AdmittanceController(Diagram):
     def stop_reason(self, context: Context) -> Optional[str]:
         """Why the controller stopped (its state is held since), or None
         while it runs (``context``: this system's)."""
+        return self._reason(self._state_values(context))
+
+    def stop_watch(self, context: Context) -> Callable[[], Optional[str]]:
+        """:meth:`stop_reason` of ``context`` (this system's) as a function
+        of no arguments, reading a live view of the state taken once: no
+        call into Drake while the controller runs (the runner's check
+        once per learning period)."""
         values = self._state_values(context)
+        stop = values.size - 3
+        reason = self._reason
+        return lambda: None if values[stop] == RUNNING else reason(values)
+
+    def _reason(self, values: np.ndarray) -> Optional[str]:
+        """:meth:`stop_reason` of the controller's state ``values``."""
         stop, value, time = values[-3:]
         config = self._config
         if stop == UNSAFE_ALPHA and not math.isfinite(value):

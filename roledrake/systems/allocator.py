@@ -83,6 +83,7 @@ class TabularRoleAllocator(LeafSystem):
             raise ValueError(f"learning.actions: every role alpha_1 must lie "
                              f"in [{MIN_HUMAN_ROLE}, 1] (got {roles})")
         self._config = config
+        self._learning = self._mode is LearningMode.LEARN
         self.num_states = num_states
         self._initial_action = int(np.flatnonzero(
             np.isclose(self._actions, config.initial_role))[0])
@@ -141,21 +142,21 @@ class TabularRoleAllocator(LeafSystem):
         output.SetAtIndex(0, context.get_discrete_state(
             self._episode).GetAtIndex(_ROLE))
 
-    def _learn_entry(self, context, discrete_state, q: np.ndarray,
-                     index: int, reward: float, discount: float,
-                     learning_rate: float, q_next: np.ndarray,
-                     a_next: int) -> Optional[EventStatus]:
-        """Moves ``q[index]`` one TD step (this allocator's update rule)
-        and writes that entry to ``discrete_state`` (which Drake fills
-        with the current state before an update); a non-finite value is
-        refused instead (the returned status), else None."""
+    def _learn_entry(self, context, q: np.ndarray, index: int,
+                     reward: float, discount: float, learning_rate: float,
+                     q_next: np.ndarray, a_next: int
+                     ) -> Optional[EventStatus]:
+        """Moves ``q[index]`` one TD step (this allocator's update rule) in
+        ``q``, the Q-table of the update's ``discrete_state`` (which Drake
+        fills with the current state before an update); a non-finite value
+        is refused instead (the returned status), else None."""
         target = td_target(reward, discount, q_next, a_next,
                            self._update_rule)
         value = q[index] + learning_rate * (target - q[index])
         if not math.isfinite(value):
             return self._refuse(context, "non-finite: role_allocator Q "
                                          "update")
-        discrete_state.get_mutable_vector(self._q).SetAtIndex(index, value)
+        q[index] = value
         return None
 
     def _refuse(self, context, reason: str) -> EventStatus:
@@ -216,12 +217,13 @@ class QLearningRoleAllocator(TabularRoleAllocator):
             self._declare_episode(np.array([0.0, self._initial_action]))
 
     def _step(self, context, discrete_state):
-        episode = context.get_discrete_state(self._episode).get_value().copy()
+        # A few pydrake calls and plain floats: each call into Drake costs
+        # about 2 us, numpy on a handful of values about 1 us.
         observed = self._state_in.Eval(context)[0]
         cost = self._cost_in.Eval(context)[0]
-        uniform = self._uniform_in.Eval(context)
+        u_explore, u_pick = self._uniform_in.Eval(context).tolist()
         for port, value in (("fuzzy_state", observed), ("cost", cost),
-                            ("uniform", uniform.sum())):
+                            ("uniform", u_explore + u_pick)):
             if not math.isfinite(value):
                 return self._refuse(context, f"non-finite: role_allocator."
                                              f"{port}")
@@ -231,33 +233,31 @@ class QLearningRoleAllocator(TabularRoleAllocator):
                                          f"fuzzy_state = "
                                          f"{observed} outside 0..."
                                          f"{self._fuzzy_states - 1}")
+        # Drake fills discrete_state with the current state: the episode
+        # entries are read and written in place, after the last refusal.
+        episode = discrete_state.get_mutable_value(self._episode)
+        columns = self._columns
         if self._delta:
             # Delta-alpha: the state is (fuzzy state, current role), an
             # action moves the role index by MOVES[a] (clipped to the
             # sorted roles); reward and update as the paper's.
             role_index = int(episode[_ROLE_INDEX])
             s_next = s_next * self._roles.size + role_index
-            columns = len(MOVES)
-        else:
-            columns = self._actions.size
         if episode[_STARTED] < 0.5:
             # First step: s0 observed, the initial role a0 already acts.
             episode[_LAST_STATE], episode[_STARTED] = s_next, 1.0
             episode[_LAST_COST] = cost
-            discrete_state.set_value(self._episode, episode)
             return None
-        q = context.get_discrete_state(self._q).get_value()
+        q = discrete_state.get_mutable_value(self._q)
         q_next = q[s_next * columns:(s_next + 1) * columns]
-        u_explore, u_pick = uniform
         a_next = choose_action(q_next, u_explore, u_pick, self._epsilon)
         assert 0 <= a_next < columns, a_next  # alpha_1 stays an action
-        if self._mode is LearningMode.LEARN:
+        if self._learning:
             reward = -(cost - episode[_LAST_COST])
             s, a = int(episode[_LAST_STATE]), int(episode[_LAST_ACTION])
             refused = self._learn_entry(
-                context, discrete_state, q, s * columns + a, reward,
-                self._config.discount, self._config.learning_rate, q_next,
-                a_next)
+                context, q, s * columns + a, reward, self._config.discount,
+                self._config.learning_rate, q_next, a_next)
             if refused is not None:
                 return refused
         if self._delta:
@@ -269,5 +269,4 @@ class QLearningRoleAllocator(TabularRoleAllocator):
             role = self._actions[a_next]
         episode[_LAST_STATE], episode[_LAST_ACTION] = s_next, a_next
         episode[_LAST_COST], episode[_ROLE] = cost, role
-        discrete_state.set_value(self._episode, episode)
         return None

@@ -45,7 +45,7 @@ def _between_sets(value: float, low: float, high: float,
     raises ValueError for NaN."""
     spacing = (high - low) / (num_sets - 1)
     position = (min(max(value, low), high) - low) / spacing
-    lower = min(int(np.floor(position)), num_sets - 2)
+    lower = min(math.floor(position), num_sets - 2)
     return lower, position - lower
 
 
@@ -94,9 +94,21 @@ class FuzzyStateEncoder(LeafSystem):
 
     def memberships(self, signals: np.ndarray) -> np.ndarray:
         """Degrees of every set of every signal, shape (m, num_sets)."""
-        return np.array([
-            triangular_memberships(value, low, high, self._num_sets)
-            for value, (low, high) in zip(signals, self._ranges)])
+        return np.reshape(self._degrees(np.asarray(signals, dtype=float)),
+                          (-1, self._num_sets))
+
+    def _degrees(self, signals: np.ndarray) -> list:
+        """:meth:`memberships` flat, in floats (those of
+        :func:`triangular_memberships`)."""
+        num_sets = self._num_sets
+        degrees = [0.0] * (len(self._ranges) * num_sets)
+        for offset, value, (low, high) in zip(
+                range(0, len(degrees), num_sets), signals.tolist(),
+                self._ranges):
+            lower, fraction = _between_sets(value, low, high, num_sets)
+            degrees[offset + lower] = 1.0 - fraction
+            degrees[offset + lower + 1] = fraction
+        return degrees
 
     def state_index(self, signals: np.ndarray) -> int:
         """Crisp state: the strongest set of each signal, combined."""
@@ -107,8 +119,7 @@ class FuzzyStateEncoder(LeafSystem):
             num_sets)
 
     def _calc_memberships(self, context, output: BasicVector):
-        output.SetFromVector(
-            self.memberships(self._signals.Eval(context)).ravel())
+        output.SetFromVector(self._degrees(self._signals.Eval(context)))
 
     def _calc_state(self, context, output: BasicVector):
         output.SetAtIndex(0, self.state_index(self._signals.Eval(context)))

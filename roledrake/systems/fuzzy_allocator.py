@@ -23,14 +23,14 @@ Conf. on Fuzzy Systems, 659-662.
 from __future__ import annotations
 
 import itertools
+import math
 from typing import Tuple
 
 import numpy as np
 
-from roledrake.config import LearningConfig, LearningMode, UpdateRule
+from roledrake.config import LearningConfig, UpdateRule
 from roledrake.systems.allocator import (_LAST_COST, _OWN, _ROLE, _STARTED,
                                          TabularRoleAllocator, choose_action)
-from roledrake.systems.fuzzy import crisp_state
 
 
 def active_rules(memberships: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
@@ -40,16 +40,22 @@ def active_rules(memberships: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
         memberships: degrees, shape (signals, sets).
 
     Returns:
-        (rule indices as in :func:`crisp_state`, strengths summing to 1),
+        (rule indices as in
+        :func:`~roledrake.systems.fuzzy.crisp_state`, strengths summing to 1),
         only rules with a strength above zero.
     """
     num_sets = memberships.shape[1]
-    firing = [np.flatnonzero(row > 0) for row in memberships]
+    # Plain floats: the strength of a rule is its degrees multiplied in
+    # signal order, as np.prod does.
+    firing = [[(chosen, degree) for chosen, degree in enumerate(row)
+               if degree > 0] for row in memberships.tolist()]
     rules, strengths = [], []
     for combination in itertools.product(*firing):
-        strength = float(np.prod([memberships[signal, chosen] for
-                                  signal, chosen in enumerate(combination)]))
-        rules.append(crisp_state(combination, num_sets))
+        rule, strength = 0, 1.0
+        for chosen, degree in combination:
+            rule = rule * num_sets + chosen
+            strength *= degree
+        rules.append(rule)
         strengths.append(strength)
     strengths = np.asarray(strengths)
     return np.asarray(rules, dtype=int), strengths / strengths.sum()
@@ -81,6 +87,8 @@ class FuzzyQLearningRoleAllocator(TabularRoleAllocator):
         self._num_signals, self._num_sets = num_signals, num_sets
         # With triangular sets at most two sets of each signal fire.
         self.max_rules = 2 ** num_signals
+        # Q . 0 is NaN exactly when an entry of Q is NaN or infinite.
+        self._zeros = np.zeros(self.num_states * self._actions.size)
 
         self._memberships_in = self.DeclareVectorInputPort(
             "memberships", num_signals * num_sets)
@@ -105,7 +113,6 @@ class FuzzyQLearningRoleAllocator(TabularRoleAllocator):
         episode[_OWN + 2 * r:_OWN + 2 * r + n] = actions
 
     def _step(self, context, discrete_state):
-        episode = context.get_discrete_state(self._episode).get_value().copy()
         memberships = self._memberships_in.Eval(context).reshape(
             self._num_signals, self._num_sets)
         cost = self._cost_in.Eval(context)[0]
@@ -116,33 +123,37 @@ class FuzzyQLearningRoleAllocator(TabularRoleAllocator):
                 return self._refuse(context, f"non-finite: role_allocator."
                                              f"{port}")
         rules, strengths = active_rules(memberships)
-        n_actions = self._actions.size
-        q = context.get_discrete_state(self._q).get_value().reshape(
-            self.num_states, n_actions)
+        # Drake fills discrete_state with the current state: Q and the
+        # episode entries are read there and written in place, after the
+        # last refusal.
+        episode = discrete_state.get_mutable_value(self._episode)
+        q = discrete_state.get_mutable_value(self._q).reshape(
+            self.num_states, self._actions.size)
         if episode[_STARTED] < 0.5:
             # First step: x0 observed, the initial role acts in every rule.
             actions = np.full(rules.size, self._initial_action)
         else:
+            uniform = uniform.tolist()
             actions = np.array([
                 choose_action(q[rule], uniform[2 * k], uniform[2 * k + 1],
                               self._epsilon)
-                for k, rule in enumerate(rules)], dtype=int)
-            if self._mode is LearningMode.LEARN:
-                q = self._update(q, episode, cost, rules, strengths, actions)
-                if not np.isfinite(q).all():
-                    return self._refuse(context, "non-finite: role_allocator"
-                                                 " Q update")
-                discrete_state.set_value(self._q, q.ravel())
+                for k, rule in enumerate(rules.tolist())], dtype=int)
+            if self._learning:
+                refused = self._update(context, q, episode, cost, rules,
+                                       strengths, actions)
+                if refused is not None:
+                    return refused
             episode[_ROLE] = float(strengths @ self._actions[actions])
         episode[_STARTED], episode[_LAST_COST] = 1.0, cost
         self._pack(episode, rules, strengths, actions)
-        discrete_state.set_value(self._episode, episode)
         return None
 
-    def _update(self, q: np.ndarray, episode: np.ndarray, cost: float,
-                rules: np.ndarray, strengths: np.ndarray,
-                actions: np.ndarray) -> np.ndarray:
-        """q after the TD update of the previous step's rules."""
+    def _update(self, context, q: np.ndarray, episode: np.ndarray,
+                cost: float, rules: np.ndarray, strengths: np.ndarray,
+                actions: np.ndarray):
+        """The TD update of the previous step's rules, in ``q``; a Q-table
+        that would not be finite is refused instead (the returned status,
+        ``q`` unchanged), else None."""
         last_rules, last_strengths, last_actions = self._unpack(episode)
         reward = -(cost - episode[_LAST_COST])
         if self._update_rule is UpdateRule.SARSA:
@@ -151,8 +162,18 @@ class FuzzyQLearningRoleAllocator(TabularRoleAllocator):
             next_value = strengths @ q[rules].max(axis=1)
         q_taken = last_strengths @ q[last_rules, last_actions]
         delta = reward + self._config.discount * next_value - q_taken
-        q = q.copy()
-        # Padding entries have strength 0 and change nothing.
-        np.add.at(q, (last_rules, last_actions),
-                  self._config.learning_rate * last_strengths * delta)
-        return q
+        steps = self._config.learning_rate * last_strengths * delta
+        # Only the rules that fired move (padding entries have strength 0
+        # and would add nothing); they are distinct.
+        moved = [(rule, action, q[rule, action] + step) for rule, action,
+                 step, strength in zip(last_rules.tolist(),
+                                       last_actions.tolist(), steps.tolist(),
+                                       last_strengths.tolist())
+                 if strength != 0.0]
+        if not (all(math.isfinite(value) for _, _, value in moved)
+                and math.isfinite(q.ravel() @ self._zeros)):
+            return self._refuse(context, "non-finite: role_allocator Q "
+                                         "update")
+        for rule, action, value in moved:
+            q[rule, action] = value
+        return None

@@ -21,7 +21,7 @@ import math
 import numpy as np
 
 from roledrake.config import (FEATURE_NAMES, FuzzyConfig, LearningConfig,
-                              LearningMode, RoleLearnerConfig)
+                              RoleLearnerConfig)
 from roledrake.systems.allocator import (_LAST_COST, _OWN, _ROLE, _STARTED,
                                          TabularRoleAllocator, choose_action)
 from roledrake.systems.fuzzy import FuzzyStateEncoder
@@ -77,36 +77,38 @@ class RoleLearner(TabularRoleAllocator):
             [0.0, _KEEP, start], np.zeros(len(FEATURE_NAMES))]))
 
     def _step(self, context, discrete_state):
-        episode = context.get_discrete_state(self._episode).get_value().copy()
         signals = self._signals_in.Eval(context)
         cost = self._cost_in.Eval(context)[0]
-        uniform = self._uniform_in.Eval(context)
+        u_explore, u_pick = self._uniform_in.Eval(context).tolist()
         for port, value in (("signals", signals.sum()), ("cost", cost),
-                            ("uniform", uniform.sum())):
+                            ("uniform", u_explore + u_pick)):
             if not math.isfinite(value):
                 return self._refuse(context, f"non-finite: role_allocator."
                                              f"{port}")
-        features = episode[_FEATURES:]
-        features += (self._smoothing * (signals - features)
-                     if episode[_STARTED] > 0.5 else signals - features)
+        # Drake fills discrete_state with the current state: the episode
+        # entries are read there and written in place after the last
+        # refusal.
+        episode = discrete_state.get_mutable_value(self._episode)
+        started = episode[_STARTED] > 0.5
+        last = episode[_FEATURES:]
+        features = last + (self._smoothing * (signals - last) if started
+                           else signals - last)
         role_index = int(episode[_ROLE_INDEX])
         s_next = (self._coder.state_index(features) * self._roles.size
                   + role_index)
-        q = context.get_discrete_state(self._q).get_value()
         columns = len(MOVES)
-        if episode[_STARTED] > 0.5:
+        if started:
+            q = discrete_state.get_mutable_value(self._q)
             q_next = q[s_next * columns:(s_next + 1) * columns]
-            a_next = choose_action(q_next, uniform[0], uniform[1],
-                                   self._epsilon)
-            if self._mode is LearningMode.LEARN:
+            a_next = choose_action(q_next, u_explore, u_pick, self._epsilon)
+            if self._learning:
                 s, a = int(episode[_LAST_STATE]), int(episode[_LAST_ACTION])
                 moved = abs(role_index - (s % self._roles.size))
                 reward = (-(cost - episode[_LAST_COST])
                           - self._learner.switch_cost * moved)
                 refused = self._learn_entry(
-                    context, discrete_state, q, s * columns + a, reward,
-                    self._discount, self._learner.learning_rate, q_next,
-                    a_next)
+                    context, q, s * columns + a, reward, self._discount,
+                    self._learner.learning_rate, q_next, a_next)
                 if refused is not None:
                     return refused
             role_index = min(max(role_index + MOVES[a_next], 0),
@@ -118,5 +120,4 @@ class RoleLearner(TabularRoleAllocator):
         episode[_ROLE_INDEX] = role_index
         episode[_ROLE] = self._roles[role_index]
         episode[_FEATURES:] = features
-        discrete_state.set_value(self._episode, episode)
         return None

@@ -43,6 +43,127 @@ from roledrake.task import TaskGeometry
 from roledrake.testing import (ReferenceHuman, ReferenceMetrics,
                                ReferencePanelState)
 
+class IdlePython(LeafSystem):
+    """A Python system whose periodic update (``time_step`` s) does
+    nothing: the price of calling Python from Drake's C++ at all."""
+
+    def __init__(self, time_step: float):
+        super().__init__()
+        self.DeclarePeriodicDiscreteUpdateEvent(time_step, 0.0,
+                                                self._update)
+        self.DeclareDiscreteState(1)
+
+    def _update(self, context, discrete_state):
+        pass
+
+
+def per_call_us(call) -> float:
+    """Best of 5 rounds of 2,000 calls, microseconds per call."""
+    return min(timeit.repeat(call, number=2000, repeat=5)) / 2000 * 1e6
+
+
+def update_us(system, context) -> float:
+    """One periodic discrete update, nothing cached."""
+    def call():
+        context.SetTime(context.get_time() + 1e-7)
+        system.EvalUniquePeriodicDiscreteUpdate(context)
+    return per_call_us(call)
+
+
+def human_us(cls, scenario, geometry) -> float:
+    """One 1 kHz update of the operator: of the plain LeafSystem, or of
+    the C++ ``tick`` subsystem of the optimised Diagram (its 100 Hz
+    planner not included), its input fixed."""
+    human = cls(scenario.operator, geometry, scenario.time_step,
+                panel_body_index=BodyIndex(1), p_BP=np.zeros(3))
+    if isinstance(human, Diagram):
+        tick = human.GetSubsystemByName("tick")
+        context = tick.CreateDefaultContext()
+        port = tick.get_input_port()
+        port.FixValue(context, np.full(port.size(), 0.01))
+        context.SetTime(0.05)
+        return update_us(tick, context)
+    context = human.CreateDefaultContext()
+    human.GetInputPort("panel_state").FixValue(
+        context, np.r_[geometry.start + 0.01, 0.1, 0.1, 0.1])
+    # The noise, and the muscle force of the physiological chain.
+    for name in ("noise", "muscle_force"):
+        if human.HasInputPort(name):
+            port = human.GetInputPort(name)
+            port.FixValue(context, np.full(port.size(), 0.3))
+    context.SetTime(0.05)
+    return update_us(human, context)
+
+
+def metrics_us(cls, scenario, geometry) -> float:
+    metrics = cls(scenario.metrics, geometry, scenario.time_step)
+    context = metrics.CreateDefaultContext()
+    metrics.GetInputPort("f_h").FixValue(context, np.ones(3))
+    metrics.GetInputPort("jerk").FixValue(context, np.ones(3))
+    metrics.GetInputPort("panel_state").FixValue(
+        context, np.r_[geometry.start, np.zeros(3)])
+    return update_us(metrics, context)
+
+
+def sensor_us(make, station) -> float:
+    sensor = make(station.plant, station.frame_P)
+    context = sensor.CreateDefaultContext()
+    state = np.r_[station.initial_positions, np.full(6, 0.1)]
+    port, output = sensor.get_input_port(), sensor.get_output_port()
+
+    def call():
+        state[0] += 1e-9
+        port.FixValue(context, state)
+        output.Eval(context)
+    return per_call_us(call)
+
+
+def symbolic_panel_sensor(plant, frame_P):
+    """P's [p_WP, v_WP] as a C++ SymbolicVectorSystem of the plant state:
+    the forward kinematics of ``plant.ToSymbolic()`` at symbolic [q, v]
+    (one input, one output, as :class:`PanelPointState`)."""
+    symbolic = plant.ToSymbolic()
+    context = symbolic.CreateDefaultContext()
+    q = MakeVectorVariable(plant.num_positions(), "q")
+    v = MakeVectorVariable(plant.num_velocities(), "v")
+    symbolic.SetPositions(context, q)
+    symbolic.SetVelocities(context, v)
+    frame = symbolic.GetFrameByName(frame_P.name(),
+                                    frame_P.model_instance())
+    output = np.concatenate([
+        frame.CalcPoseInWorld(context).translation(),
+        frame.CalcSpatialVelocityInWorld(context).translational()])
+    return SymbolicVectorSystem(state=[], input=np.concatenate([q, v]),
+                                output=output)
+
+
+def rows():
+    """(system, us per call) of every measurement above."""
+    scenario = load_scenario(task="arm")
+    geometry = TaskGeometry(scenario.task)
+    station = add_station(DiagramBuilder(), scenario.task,
+                          scenario.time_step)
+    idle = IdlePython(scenario.time_step)
+    return [
+        ("empty Python update (a LeafSystem)",
+         update_us(idle, idle.CreateDefaultContext())),
+        ("operator update, optimised (its C++ tick)",
+         human_us(HumanForceModel, scenario, geometry)),
+        ("operator update, plain numpy", human_us(ReferenceHuman, scenario,
+                                                  geometry)),
+        ("metrics update, C++ SymbolicVectorSystem",
+         metrics_us(CooperationMetrics, scenario, geometry)),
+        ("metrics update, plain Python LeafSystem",
+         metrics_us(ReferenceMetrics, scenario, geometry)),
+        ("panel sensor, frame P (optimised)",
+         sensor_us(PanelPointState, station)),
+        ("panel sensor, body shifted in numpy (plain)",
+         sensor_us(ReferencePanelState, station)),
+        ("panel sensor, symbolic forward kinematics (C++ "
+         "SymbolicVectorSystem)", sensor_us(symbolic_panel_sensor, station)),
+    ]
+
+
 # Learning instants of episode 0 timed per allocator (one in every
 # LEARNING_STRIDE of its first LEARNING_SECONDS s), and repeats of each.
 LEARNING_SECONDS = 3.0
@@ -153,12 +274,11 @@ def learning_step_rows(seconds: float = LEARNING_SECONDS):
             for task in ("one_dof", "arm")]
 
 
-def learning_table(seconds: float = LEARNING_SECONDS) -> list:
-    """:func:`learning_step_rows` as markdown table lines."""
+def learning_table_lines(rows) -> list:
+    """:func:`learning_step_rows` ``rows`` as markdown table lines."""
     return ["| allocator | task | Python µs per learning step |",
             "|---|---|---|"] + [
-        f"| {label} | {task} | {us:.1f} |"
-        for label, task, us in learning_step_rows(seconds)]
+        f"| {label} | {task} | {us:.1f} |" for label, task, us in rows]
 
 
 def table() -> list:
@@ -172,7 +292,8 @@ def main(argv=None) -> None:
     parser.add_argument("--learning", action="store_true",
                         help="the learning period's Python per allocator")
     args = parser.parse_args(argv)
-    print("\n".join(learning_table() if args.learning else table()))
+    print("\n".join(learning_table_lines(learning_step_rows())
+                    if args.learning else table()))
 
 
 if __name__ == "__main__":

@@ -183,14 +183,18 @@ def _python_leaves(system) -> list:
 class LearningInstant:
     """The Python work of one learning instant on a runner, repeatable.
 
-    What runs at a learning instant in Python: the runner's checks, then
-    the periodic updates of the features and of a Python allocator
-    (inside the oscillation guard too), which evaluate the fuzzy
-    encoder's and the features' outputs. :meth:`run` invalidates exactly
-    these systems (it rewrites their state with itself) and redoes that
-    work at the current instant; everything upstream of them (Drake's C++
-    and the 1 kHz Python systems) stays cached, as it is after the tick's
-    own evaluation.
+    What runs at a learning instant in Python: the features' output, for
+    the signals log at the end of the tick that arrives there, and the
+    runner's checks; then, at the start of the next tick, once more the
+    features' output (the step's new time has put the operator's force
+    upstream out of date), the periodic updates of the features and of a
+    Python allocator (inside the oscillation guard too), which evaluate
+    the fuzzy encoder's outputs. :meth:`run` invalidates exactly these
+    systems (it rewrites their state with itself), before the checks and
+    again before the updates, and redoes that work at the current
+    instant; everything upstream of them (Drake's C++ and the 1 kHz
+    Python systems) stays cached, as it is after the tick's own
+    evaluation.
     """
 
     def __init__(self, runner: EpisodeRunner):
@@ -213,24 +217,26 @@ class LearningInstant:
                 state.SetFromVector(state.value())
 
     def run(self) -> None:
-        """The instant's Python, once (after :meth:`invalidate`)."""
+        """The instant's Python, once, with the two invalidations."""
         runner = self._runner
+        self.invalidate()
         runner._watched_tick = -1
         runner._checks(self._root.get_time())
+        self.invalidate()
         for part, context in self._updated:
             part.EvalUniquePeriodicDiscreteUpdate(context)
 
     def cost_us(self, repeats: int) -> float:
-        """Fastest of ``repeats`` :meth:`run` s, less the invalidation, µs."""
-        def timed(work) -> float:
+        """Fastest of ``repeats`` :meth:`run` s, less its invalidations,
+        µs."""
+        def fastest(work) -> float:
             best = float("inf")
             for _ in range(repeats):
                 started = timeit.default_timer()
                 work()
                 best = min(best, timeit.default_timer() - started)
             return best
-        both = timed(lambda: (self.invalidate(), self.run()))
-        return (both - timed(self.invalidate)) * 1e6
+        return (fastest(self.run) - 2 * fastest(self.invalidate)) * 1e6
 
 
 def learning_step_us(task: str, overrides=(),

@@ -17,7 +17,7 @@ from pydrake.systems.primitives import (ConstantVectorSource,
 from pydrake.trajectories import PiecewisePolynomial
 
 from roledrake.config import Scenario
-from roledrake.diagram import LOG_PERIOD
+from roledrake.diagram import LOG_PERIOD, log_sinks
 from roledrake.runner import EpisodeRunner
 
 import micro
@@ -125,17 +125,17 @@ def _instances(runner: EpisodeRunner) -> Dict[str, int]:
     python = [s for s in leaves
               if not type(s).__module__.startswith("pydrake")]
     randoms = [s for s in leaves if isinstance(s, RandomSource)]
+    sinks = log_sinks(runner.system.logs)
 
     def ticks_every_step(system) -> bool:
         event = system.GetUniquePeriodicDiscreteUpdateAttribute()
         return event is not None and event.period_sec() == h
 
     return {
-        "logger": len(runner.system.logs),
+        "logger": len(sinks),
         # The allocator's source ticks once per learning period.
         "random": sum(s.get_name() != "allocator_noise" for s in randoms),
-        "cpp": len(leaves) - len(python) - len(randoms)
-        - len(runner.system.logs),
+        "cpp": len(leaves) - len(python) - len(randoms) - len(sinks),
         "python": sum(ticks_every_step(s) for s in python),
         "python_output": sum(s.num_output_ports() for s in python),
     }

@@ -21,8 +21,8 @@ import roledrake
 from roledrake.runner import EpisodeRunner
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from replay import record_desired_motion, scenario_for  # noqa: E402
 from overhead import cpu_tick_us  # noqa: E402
+from replay import record_desired_motion, scenario_for  # noqa: E402
 from station import time_station  # noqa: E402
 
 

@@ -14,14 +14,15 @@ user can take the pieces they want into their own diagram.
 from __future__ import annotations
 
 import dataclasses
-from typing import Dict, Optional
+from typing import Dict, List, Optional
 
 import numpy as np
 from pydrake.common import RandomDistribution
 from pydrake.geometry import Meshcat
-from pydrake.systems.framework import Diagram, DiagramBuilder, System
+from pydrake.systems.framework import (Diagram, DiagramBuilder, OutputPort,
+                                       System)
 from pydrake.systems.primitives import (DiscreteDerivative, LogVectorOutput,
-                                        MatrixGain, RandomSource,
+                                        MatrixGain, Multiplexer, RandomSource,
                                         VectorLogSink)
 
 from roledrake.config import (ConfigError, JerkSignal, LiteralRobotForce,
@@ -57,6 +58,78 @@ class DiagramSystems:
     panel_sensor: type = PanelPointState  # the arm's; 1-DOF has none
 
 
+class LoggedRows:
+    """One signal's samples within a VectorLog shared with other signals:
+    ``data()``, ``sample_times()`` and ``num_samples()`` as a VectorLog."""
+
+    def __init__(self, log, rows: slice):
+        self._log, self._rows = log, rows
+
+    def data(self) -> np.ndarray:
+        """The signal's samples, one column each."""
+        return self._log.data()[self._rows]
+
+    def sample_times(self) -> np.ndarray:
+        """When each sample was taken (s)."""
+        return self._log.sample_times()
+
+    def num_samples(self) -> int:
+        """How many samples the log holds."""
+        return self._log.num_samples()
+
+
+@dataclasses.dataclass(frozen=True)
+class LogReader:
+    """A named signal's rows of the VectorLogSink it is logged into (one
+    sink per logging period); ``FindLog(context)`` reads it as a
+    VectorLogSink's would."""
+
+    sink: VectorLogSink
+    rows: slice
+
+    def FindLog(self, context) -> LoggedRows:  # noqa: N802 (Drake's name)
+        """The signal's samples in ``context`` (any context holding the
+        sink)."""
+        return LoggedRows(self.sink.FindLog(context), self.rows)
+
+
+def add_logs(builder: DiagramBuilder,
+             signals: Dict[str, tuple]) -> Dict[str, LogReader]:
+    """Logs each of ``signals`` (name: (output port, period s)) with one
+    VectorLogSink per period, a Multiplexer before it when it logs more
+    than one signal (one sink costs about 1.5 µs per tick whatever its
+    size; the Multiplexer runs only when the sink samples).
+
+    Returns:
+        A reader per name.
+    """
+    periods: Dict[float, list] = {}
+    for name, (port, period) in signals.items():
+        periods.setdefault(period, []).append((name, port))
+    readers = {}
+    for period, group in periods.items():
+        label = f"log_{period * 1e3:g}ms"
+        source = group[0][1]
+        if len(group) > 1:
+            mux = builder.AddNamedSystem(f"{label}_inputs", Multiplexer(
+                [port.size() for _, port in group]))
+            for index, (_, port) in enumerate(group):
+                builder.Connect(port, mux.get_input_port(index))
+            source = mux.get_output_port()
+        sink = LogVectorOutput(source, builder, period)
+        sink.set_name(label)
+        start = 0
+        for name, port in group:
+            readers[name] = LogReader(sink, slice(start, start + port.size()))
+            start += port.size()
+    return readers
+
+
+def log_sinks(logs: Dict[str, LogReader]) -> List[VectorLogSink]:
+    """The distinct sinks behind ``logs``, in order."""
+    return list(dict.fromkeys(reader.sink for reader in logs.values()))
+
+
 @dataclasses.dataclass
 class AllocatorParts:
     """The allocator and the signal systems added for it (None if not)."""
@@ -86,7 +159,7 @@ class CooperationDiagram:
     encoder: Optional[FuzzyStateEncoder]
     allocator: System  # see roledrake.systems.contract
     metrics: CooperationMetrics
-    logs: Dict[str, VectorLogSink]
+    logs: Dict[str, LogReader]  # one VectorLogSink per logging period
     visualizer: Optional[RunVisualizer] = None
     intent: Optional[MeshcatIntent] = None  # roledrake live only
 
@@ -381,22 +454,18 @@ def make_diagram(scenario: Scenario, meshcat: Optional[Meshcat] = None,
     if scenario.operator.pace_adaptation:
         builder.Connect(alpha, human.GetInputPort("alpha"))
 
-    logs = {
-        name: LogVectorOutput(port, builder, LOG_PERIOD)
-        for name, port in {
-            "alpha": alpha, "f_h": f_h,
-            "panel_state": station.panel_state_output,
-            "desired_motion": admittance.GetOutputPort("desired_motion"),
-            "jerk": admittance.GetOutputPort("jerk"),
-        }.items()}
+    logged = {name: (port, LOG_PERIOD) for name, port in {
+        "alpha": alpha, "f_h": f_h,
+        "panel_state": station.panel_state_output,
+        "desired_motion": admittance.GetOutputPort("desired_motion"),
+        "jerk": admittance.GetOutputPort("jerk"),
+    }.items()}
     # The fuzzy features at every learning step, for the visitation report
     # (when the allocator reads them).
     if parts.features is not None:
-        logs["signals"] = LogVectorOutput(
-            parts.features.GetOutputPort("signals"), builder,
-            scenario.learning.period)
-    for name, log in logs.items():
-        log.set_name(f"log_{name}")
+        logged["signals"] = (parts.features.GetOutputPort("signals"),
+                             scenario.learning.period)
+    logs = add_logs(builder, logged)
 
     visualizer = None
     if meshcat is not None:

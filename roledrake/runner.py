@@ -45,7 +45,7 @@ from pydrake.systems.framework import Context, EventStatus
 
 from roledrake.config import ConfigError, Scenario, allocator_kind
 from roledrake.diagram import (LOG_PERIOD, CooperationDiagram,
-                               DiagramSystems, make_diagram)
+                               DiagramSystems, log_sinks, make_diagram)
 from roledrake.oscillation import oscillation_index
 from roledrake.results import EpisodeResult
 from roledrake.systems.intent import LiveInput
@@ -89,7 +89,7 @@ class PausedEpisode:
 
     Attributes:
         state: time, state and parameters of the whole diagram (a context).
-        log_sizes: samples in each log at the pause.
+        log_sizes: samples in each log sink at the pause, by its name.
         episode: the episode's index.
         watched_tick: the tick of the last non-finite watch.
         start: which start of an episode on the runner it belongs to.
@@ -176,6 +176,7 @@ class EpisodeRunner:
             watch(admittance_context) if watch is not None
             else (lambda: reason(admittance_context)) if reason is not None
             else (lambda: None))
+        self._sinks = log_sinks(self.system.logs)
         self._episode: Optional[int] = None
         self._status: Optional[str] = None
         self._recording = False
@@ -269,8 +270,8 @@ class EpisodeRunner:
             context, RandomGenerator(episode_seed(seed, episode)))
         self.system.station.set_initial_conditions(context)
         self._set_learned_state(self.q_table)
-        for log in self.system.logs.values():
-            log.FindMutableLog(context).Clear()
+        for sink in self._sinks:
+            sink.FindMutableLog(context).Clear()
 
     def run_episode(self, episode: int, record: bool = False) -> EpisodeResult:
         """Runs one installation; what it learned is kept for the next.
@@ -375,8 +376,9 @@ class EpisodeRunner:
             into = PausedEpisode(context.Clone(), {}, 0, 0, 0)
         else:
             into.state.SetTimeStateAndParametersFrom(context)
-        into.log_sizes = {name: log.FindLog(context).num_samples()
-                          for name, log in self.system.logs.items()}
+        into.log_sizes = {sink.get_name():
+                          sink.FindLog(context).num_samples()
+                          for sink in self._sinks}
         into.episode, into.watched_tick = self._episode, self._watched_tick
         into.start = self._starts
         return into
@@ -391,8 +393,9 @@ class EpisodeRunner:
         context.SetTimeStateAndParametersFrom(paused.state)
         # The logs are cache entries, which that does not copy; the
         # episode's logs still begin with the paused samples.
-        for name, log in self.system.logs.items():
-            _truncate(log.FindMutableLog(context), paused.log_sizes[name])
+        for sink in self._sinks:
+            _truncate(sink.FindMutableLog(context),
+                      paused.log_sizes[sink.get_name()])
         self._episode, self._status = paused.episode, None
         self._watched_tick = paused.watched_tick
         # Recomputes the next events from the restored time; none is due
@@ -428,9 +431,9 @@ class EpisodeRunner:
         completion = self._end_time()
         reached = completion is not None
         if reached and context.get_time() > completion:
-            for log in self.system.logs.values():
-                _truncate(log.FindMutableLog(context), int(np.searchsorted(
-                    log.FindLog(context).sample_times(),
+            for sink in self._sinks:
+                _truncate(sink.FindMutableLog(context), int(np.searchsorted(
+                    sink.FindLog(context).sample_times(),
                     completion + 0.25 * self._time_step)))
         series = self._series(context)
         samples = series["time"].size

@@ -281,10 +281,16 @@ def learning_step_rows(seconds: float = LEARNING_SECONDS):
 
 
 def learning_table_lines(rows) -> list:
-    """:func:`learning_step_rows` ``rows`` as markdown table lines."""
-    return ["| allocator | task | Python µs per learning step |",
-            "|---|---|---|"] + [
-        f"| {label} | {task} | {us:.1f} |" for label, task, us in rows]
+    """:func:`learning_step_rows` ``rows`` as markdown table lines, one
+    per allocator, a column per task."""
+    tasks = list(dict.fromkeys(task for _, task, _ in rows))
+    cells = {}
+    for label, task, us in rows:
+        cells.setdefault(label, {})[task] = f"{us:.1f}"
+    return ([f"| allocator | {' | '.join(tasks)} |",
+             "|---" * (len(tasks) + 1) + "|"]
+            + [f"| {label} | {' | '.join(by_task[t] for t in tasks)} |"
+               for label, by_task in cells.items()])
 
 
 def table() -> list:

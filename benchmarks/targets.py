@@ -92,10 +92,14 @@ def target_rows(ratios: Dict[str, float], learning_steps: List[tuple],
     rows = [(f"{task} (b)/(a) ≤ {RATIO_TARGETS[task]:g}", f"{ratio:.2f}",
              _verdict(ratio, RATIO_TARGETS[task]))
             for task, ratio in ratios.items()]
-    rows += [(f"learning-period Python, {label} on {task}, ≤ "
-              f"{LEARNING_STEP_TARGET:g} µs per learning step",
-              f"{us:.1f} µs", _verdict(us, LEARNING_STEP_TARGET))
-             for label, task, us in learning_steps]
+    worst = max(learning_steps, key=lambda row: row[2])
+    passed = sum(us <= LEARNING_STEP_TARGET for _, _, us in learning_steps)
+    rows.append((f"learning-period Python ≤ {LEARNING_STEP_TARGET:g} µs "
+                 f"per learning step, every built-in allocator",
+                 f"{passed} of {len(learning_steps)} (allocator, task) "
+                 f"pass; the most {worst[2]:.1f} µs ({worst[0]}, "
+                 f"{worst[1]})",
+                 "pass" if passed == len(learning_steps) else "FAIL"))
     # The whole-run targets hold for their own sizes only.
     rows.append((f"arm learning run of {LEARNING_RUN_EPISODES} episodes ≤ "
                  f"{LEARNING_RUN_TARGET:g} s", f"{run['wall']:.1f} s "

@@ -21,7 +21,15 @@ arrival, the paper's reading), or ``task.max_dwell`` (s) after its first
 arrival if it has not settled by then: so an overshoot is observable.
 
 The bookkeeping runs every control tick, so it is a C++
-``SymbolicVectorSystem`` (a discrete update of six numbers), not Python.
+``SymbolicVectorSystem`` (a discrete update of 15 numbers), not Python.
+It stays one: its update is not linear (norms, comparisons, the
+arrival and settling flags), so no LinearSystem, AffineSystem, Gain,
+Adder or Saturation does it alone, and each further system costs about
+1.2 to 1.6 µs per tick in dispatch, as much as the whole update saves
+(``python benchmarks/primitives.py``: the update 11.6 µs on the 1-DOF
+model, 15.2 µs on the arm; a 12-state LinearSystem update 3.7 to 4.1 µs
+against 19 to 22 µs as a SymbolicVectorSystem, a gain or a clip 2 to
+3 µs as a primitive, on a loaded machine).
 """
 
 from __future__ import annotations

@@ -151,6 +151,8 @@ OVERHEAD_ROWS = {
 }
 
 
+MERGED_NOISE_ROW = ("saved by one RandomSource for all the 1 kHz ones and a "
+                    "Demultiplexer (not built: it draws other numbers)")
 CHECKS_ROW = ("the runner's checks (per learning period: the non-finite "
               "watch, the admittance's stop, the target)")
 
@@ -188,9 +190,15 @@ def overhead(scenario: Scenario, ticks: int, repeat: int) -> List[tuple]:
     counts = _instances(runners[None])
     rows = [("(b), CPU", None, None, best[None]),
             (CHECKS_ROW, None, 1, best[None] - best["no checks"])]
+    each = {kind: (best[kind] - best[None]) / COPIES
+            for kind in OVERHEAD_ROWS}
     for kind, label in OVERHEAD_ROWS.items():
-        each = (best[kind] - best[None]) / COPIES
-        rows.append((label, each, counts[kind], each * counts[kind]))
+        rows.append((label, each[kind], counts[kind],
+                     each[kind] * counts[kind]))
+    # One source for all the 1 kHz ones, split by a Demultiplexer (which
+    # would draw other numbers): n - 1 sources fewer, one C++ system more.
+    rows.append((MERGED_NOISE_ROW, None, None,
+                 (counts["random"] - 1) * each["random"] - each["cpp"]))
     return rows
 
 

@@ -19,8 +19,7 @@ from typing import Dict, List, Optional
 import numpy as np
 from pydrake.common import RandomDistribution
 from pydrake.geometry import Meshcat
-from pydrake.systems.framework import (Diagram, DiagramBuilder, OutputPort,
-                                       System)
+from pydrake.systems.framework import Diagram, DiagramBuilder, System
 from pydrake.systems.primitives import (DiscreteDerivative, LogVectorOutput,
                                         MatrixGain, Multiplexer, RandomSource,
                                         VectorLogSink)

@@ -186,8 +186,9 @@ class LearningInstant:
     What runs at a learning instant in Python: the features' output, for
     the signals log at the end of the tick that arrives there, and the
     runner's checks; then, at the start of the next tick, once more the
-    features' output (the step's new time has put the operator's force
-    upstream out of date), the periodic updates of the features and of a
+    features' output (the noise sources' draws, an unrestricted update
+    before the discrete ones, have put the operator's force upstream out
+    of date), the periodic updates of the features and of a
     Python allocator (inside the oscillation guard too), which evaluate
     the fuzzy encoder's outputs. :meth:`run` invalidates exactly these
     systems (it rewrites their state with itself), before the checks and

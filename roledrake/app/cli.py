@@ -261,7 +261,8 @@ def build_parser() -> argparse.ArgumentParser:
                             "bench instead of measuring")
     bench.add_argument("--allocator", action="append", default=[],
                        metavar="KIND", help="add an allocator (built-in "
-                       "name or module:factory); repeatable")
+                       "name, module:factory, or ppo: Stable-Baselines3 "
+                       "PPO, the rl extra); repeatable")
     bench.add_argument("--set", dest="overrides", action="append",
                        default=[], metavar="FIELD=VALUE",
                        help="override under every run (e.g. "

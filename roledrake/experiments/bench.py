@@ -44,6 +44,9 @@ STRATA = ("nominal", "hesitant", "aggressive", "noisy")
 # Draws of held-out operators start here; training draws start at 0.
 HELD_OUT_DRAW = 1000
 ORACLE = "oracle"
+# The deep-RL entry (roledrake.experiments.ppo): not an allocator kind; it
+# trains through the Gymnasium environment instead of a scenario.
+PPO_ENTRY = "ppo"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -74,6 +77,9 @@ class BenchPreset:
             Dimeas & Aspragathos 2016), as the entry "<kind> + guard".
         variants: named entries that train like a learner (board name,
             overrides), e.g. :data:`PAPER_ABLATION`.
+        optional: entries that ``roledrake bench`` adds to
+            ``allocators`` when their packages are installed (``ppo``:
+            the ``rl`` extra), printing a line for each left out.
     """
 
     task: str
@@ -91,6 +97,7 @@ class BenchPreset:
     per_axis: Tuple[str, ...] = ()
     guarded: Tuple[str, ...] = ()
     variants: Tuple[Tuple[str, Tuple[str, ...]], ...] = ()
+    optional: Tuple[str, ...] = ()
 
     def training_population(self) -> List[Operator]:
         return population(self.strata, 0, self.train_operators)
@@ -132,7 +139,8 @@ BENCH_PRESETS = {
         train_seeds=(0,), train_episodes=3, eval_seeds=(100,),
         eval_episodes=2,
         oracle=dataclasses.replace(ORACLE_SIZES["one_dof"], test_seeds=()),
-        guarded=(AllocatorKind.Q_LEARNING.value,), variants=PAPER_ABLATION),
+        guarded=(AllocatorKind.Q_LEARNING.value,), variants=PAPER_ABLATION,
+        optional=(PPO_ENTRY,)),
     # For a Dask cluster (docs/guide/bench.md: its estimated cost).
     "full": BenchPreset(
         task="one_dof", allocators=BUILT_IN, fixed_roles=_ROLES,
@@ -182,10 +190,12 @@ def fixed_entry(role: float) -> Entry:
 def entries(preset: BenchPreset) -> Dict[str, Entry]:
     """The allocators of ``preset`` by board name (the oracle, and the
     best fixed role if it is not one of ``fixed_roles``, are added once
-    they are chosen)."""
+    they are chosen; ``ppo``, which runs no scenario, is not one)."""
     found = {fixed_name(role): fixed_entry(role)
              for role in preset.fixed_roles}
     for kind in preset.allocators:
+        if kind == PPO_ENTRY:
+            continue
         learns = (kind not in AllocatorKind.values()
                   or AllocatorKind(kind) in LEARNERS)
         found[kind] = Entry((f"allocator.kind={kind}",), learns)
@@ -352,8 +362,9 @@ def planned_installations(preset: BenchPreset,
     kept; the best fixed role counted among ``fixed_roles``)."""
     board = entries(preset)
     learners = sum(entry.learns for entry in board.values())
-    return (learners * training_installations(preset)
-            + (len(board) + 1) * scoring_installations(preset)
+    deep = PPO_ENTRY in preset.allocators
+    return ((learners + deep) * training_installations(preset)
+            + (len(board) + 1 + deep) * scoring_installations(preset)
             + installations_left(preset.task, preset.oracle,
                                  common_overrides(preset, base)))
 
@@ -417,6 +428,10 @@ def run_bench(preset: BenchPreset, base: Sequence[str] = (),
 
     oracle = run_oracle(preset.task, preset.oracle, executor, common,
                         on_reused)
+    deep = None
+    if PPO_ENTRY in preset.allocators:
+        from roledrake.experiments.ppo import bench_entry
+        deep = executor.submit(bench_entry, preset, tuple(base))
     board = entries(preset)
     board.setdefault(fixed_name(oracle.best_fixed),
                      fixed_entry(oracle.best_fixed))
@@ -449,6 +464,18 @@ def run_bench(preset: BenchPreset, base: Sequence[str] = (),
     times = [JobTime(key[1], key[0], len(run.episodes),
                      run.result.wall_time, run.cpu_time)
              for key, run in results.items()]
+    if deep is not None:
+        trained = deep.result()
+        units = [(operator, seed)
+                 for operator in preset.held_out_population()
+                 for seed in preset.eval_seeds]
+        runs += [BenchRun(PPO_ENTRY, operator, seed, episodes)
+                 for (operator, seed), episodes in zip(units, trained.units)]
+        times += [JobTime(PPO_ENTRY, "train", trained.trained,
+                          trained.train_wall, trained.train_cpu),
+                  JobTime(PPO_ENTRY, "score", len(units)
+                          * preset.eval_episodes, trained.score_wall,
+                          trained.score_cpu)]
     if oracle.run_time > 0:
         size = preset.oracle
         times.append(JobTime(ORACLE, "oracle", size.episodes * len(

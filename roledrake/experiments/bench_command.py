@@ -15,9 +15,10 @@ from pathlib import Path
 from typing import Iterator, List, Optional, Sequence
 
 from roledrake.config import ConfigError
-from roledrake.experiments.bench import (BENCH_PRESETS, BenchPreset,
-                                         BenchResult, JobTime, check_entries,
-                                         oracle_label,
+from roledrake.experiments import ppo
+from roledrake.experiments.bench import (BENCH_PRESETS, PPO_ENTRY,
+                                         BenchPreset, BenchResult, JobTime,
+                                         check_entries, oracle_label,
                                          planned_installations, run_bench)
 from roledrake.experiments.bench_cost import (calibrate, estimate,
                                               fit_timing)
@@ -82,6 +83,29 @@ def _estimates(preset_name: str, preset: BenchPreset, timing, workers: int
         f"{estimate(preset, timing, count).text()}" for count in counts]
 
 
+def with_optional(preset: BenchPreset, allocators: Sequence[str]
+                  ) -> BenchPreset:
+    """``preset`` with the ``allocators`` asked for and those of its
+    ``optional`` entries whose packages are installed, printing one line
+    for each left out.
+
+    Raises:
+        ConfigError: ``ppo`` is asked for and its packages are not
+            installed.
+    """
+    package = ppo.missing()
+    if PPO_ENTRY in allocators and package is not None:
+        raise ppo.refusal(package)
+    added = list(allocators)
+    for name in preset.optional:
+        if name == PPO_ENTRY and package is not None:
+            print(ppo.skipped_line(package))
+        else:
+            added.append(name)
+    return dataclasses.replace(preset, allocators=tuple(dict.fromkeys(
+        [*preset.allocators, *added])))
+
+
 def bench_command(preset_name: str, allocators: Sequence[str],
                   overrides: Sequence[str], workers: int, out: Path,
                   docs: Optional[Path], scheduler: Optional[str],
@@ -90,9 +114,7 @@ def bench_command(preset_name: str, allocators: Sequence[str],
                   resume: bool = False) -> int:
     """The command; see ``roledrake bench --help``. ``argv``: its command
     line, for the page and the line that resumes it."""
-    preset = BENCH_PRESETS[preset_name]
-    preset = dataclasses.replace(preset, allocators=tuple(dict.fromkeys(
-        [*preset.allocators, *allocators])))
+    preset = with_optional(BENCH_PRESETS[preset_name], allocators)
     check_entries(preset, overrides)
     started = time.perf_counter()
     if only_estimate:

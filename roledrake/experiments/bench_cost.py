@@ -19,8 +19,9 @@ from typing import Dict, List, Sequence
 import numpy as np
 
 from roledrake.config import load_scenario
-from roledrake.experiments.bench import (ORACLE, BenchPreset, Job, JobTime,
-                                         common_overrides, entries, run_jobs,
+from roledrake.experiments.bench import (ORACLE, PPO_ENTRY, BenchPreset,
+                                         Job, JobTime, common_overrides,
+                                         entries, run_jobs,
                                          scoring_installations,
                                          training_installations)
 from roledrake.experiments.oracle import oracle_installations
@@ -128,5 +129,14 @@ def estimate(preset: BenchPreset, timing: Timing, workers: int) -> Estimate:
             installations += training_installations(preset)
             chain = max(chain, training + timing.build
                         + preset.eval_episodes * per)
+    if PPO_ENTRY in preset.allocators:
+        # One run: its training, then its scoring, in one process (its
+        # time per installation is the slowest measured unless measured).
+        deep = ((training_installations(preset)
+                 + scoring_installations(preset))
+                * timing.installation(PPO_ENTRY))
+        cpu, chain, runs = cpu + deep, max(chain, deep), runs + 1
+        installations += (training_installations(preset)
+                          + scoring_installations(preset))
     wall = oracle_cpu / min(workers, parallel) + max(cpu / workers, chain)
     return Estimate(installations, runs, cpu + oracle_cpu, wall, workers)

@@ -125,11 +125,18 @@ def test_asking_for_ppo_here_without_the_rl_extra_is_refused(tmp_path,
 def test_ppo_learns_from_exactly_the_training_installations():
     pytest.importorskip("stable_baselines3",
                         reason="needs the rl extra (torch, SB3)")
-    model, _, trained = ppo.train(TINY, settings={"n_steps": 32,
-                                                  "batch_size": 32})
+    small = {"n_steps": 32, "batch_size": 32}
+    model, _, trained = ppo.train(TINY, settings=small)
     assert trained == training_installations(TINY) == 2
     # Rollouts of 32 steps in two 1 s installations: updates were made.
     assert model._n_updates > 0
+    # The same seed trains the same policy.
+    again, _, _ = ppo.train(TINY, settings=small)
+    for name, value in model.policy.state_dict().items():
+        assert (again.policy.state_dict()[name] == value).all(), name
+    other, _, _ = ppo.train(TINY, seed=1, settings=small)
+    assert any((other.policy.state_dict()[name] != value).any()
+               for name, value in model.policy.state_dict().items())
 
 
 @pytest.mark.slow

@@ -73,7 +73,7 @@ class TrainingChain(gymnasium.Env):
     def __init__(self, preset: BenchPreset, base: Sequence[str] = ()):
         links = training_links(preset)
         self._envs = {operator.name: _environment(preset, base, operator)
-                      for operator, _ in links}
+                      for operator in preset.training_population()}
         self.installations = [(operator.name, seed, number)
                               for operator, seed in links
                               for number in range(preset.train_episodes)]
@@ -128,23 +128,28 @@ def score(policy: Callable[[np.ndarray], int], preset: BenchPreset,
 
 def train(preset: BenchPreset, base: Sequence[str] = (), seed: int = 0,
           settings: Optional[Dict[str, float]] = None):
-    """PPO on :class:`TrainingChain` for exactly its installations.
+    """PPO on :class:`TrainingChain` for exactly its installations, on
+    one torch thread; ``settings`` replace some of :data:`SETTINGS`.
 
     Returns:
         (model, normaliser, installations trained); a last rollout cut
         short by the budget is not learned from.
     """
+    import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
+    torch.set_num_threads(1)
     chain = TrainingChain(preset, base)
     budget = len(chain.installations)
 
     class Budget(BaseCallback):
         """Stops once ``budget`` installations have ended."""
 
-        ended = 0
+        def __init__(self):
+            super().__init__()
+            self.ended = 0
 
         def _on_step(self) -> bool:
             self.ended += int(np.sum(self.locals["dones"]))
@@ -183,9 +188,7 @@ class PPORun:
 def bench_entry(preset: BenchPreset, base: Tuple[str, ...] = (),
                 seed: int = 0) -> PPORun:
     """Trains PPO on ``preset``'s training chain and scores it frozen on
-    its held-out units (one thread of torch)."""
-    import torch
-    torch.set_num_threads(1)
+    its held-out units."""
     wall, cpu = time.perf_counter(), time.process_time()
     model, normaliser, trained = train(preset, base, seed)
     train_wall, train_cpu = (time.perf_counter() - wall,

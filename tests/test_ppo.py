@@ -151,7 +151,8 @@ def test_the_tiny_bench_with_ppo_puts_a_finite_ppo_row_on_the_board(
     counted, planned = [], planned_installations(preset)
     # PPO's 2 training and 2 scored installations are counted too.
     assert planned == planned_installations(TINY) + 4
-    result = run_bench(preset, workers=1, on_done=counted.append)
+    result = run_bench(preset, workers=1, on_done=counted.append,
+                       ppo_entry=ppo.bench_entry)
     assert sum(counted) == planned
     deep = [run for run in result.runs if run.allocator == PPO_ENTRY]
     fixed = [run for run in result.runs if run.allocator == "fixed 0.4"]
@@ -183,3 +184,10 @@ def test_the_cost_estimate_counts_the_ppo_row_as_one_run():
     assert deep.installations == without.installations + installations
     assert deep.runs == without.runs + 1
     assert deep.cpu == pytest.approx(without.cpu + 3.0 * installations)
+
+
+def test_a_preset_with_ppo_needs_its_entry_handed_in():
+    preset = dataclasses.replace(TINY, allocators=(*TINY.allocators,
+                                                   PPO_ENTRY))
+    with pytest.raises(ValueError, match="ppo_entry"):
+        run_bench(preset, workers=1)

@@ -394,8 +394,8 @@ def check_entries(preset: BenchPreset, base: Sequence[str] = ()) -> None:
 def run_bench(preset: BenchPreset, base: Sequence[str] = (),
               executor: Optional[Executor] = None, workers: int = 2,
               on_done: Optional[Callable[[int], None]] = None,
-              on_reused: Callable[[str], None] = lambda path: None
-              ) -> BenchResult:
+              on_reused: Callable[[str], None] = lambda path: None,
+              ppo_entry: Optional[Callable] = None) -> BenchResult:
     """Chooses the oracle, trains the learners and scores every entry of
     ``preset`` on every held-out operator and seed.
 
@@ -410,11 +410,18 @@ def run_bench(preset: BenchPreset, base: Sequence[str] = (),
             it finishes.
         on_reused: called with the path of the oracle's result file when
             its search is read back instead of run.
+        ppo_entry: what trains and scores the ``ppo`` entry when the
+            preset lists it (:func:`roledrake.experiments.ppo.bench_entry`,
+            handed in so that this module does not import the one that
+            builds on it).
     """
+    if PPO_ENTRY in preset.allocators and ppo_entry is None:
+        raise ValueError("ppo_entry: the preset lists ppo; pass "
+                         "roledrake.experiments.ppo.bench_entry")
     if executor is None:
         with worker_pool(workers) as pool:
             return run_bench(preset, base, pool, workers, on_done,
-                             on_reused)
+                             on_reused, ppo_entry)
     if on_done is not None:
         executor = CountingExecutor(executor, on_done)
     common = common_overrides(preset, base)
@@ -430,8 +437,7 @@ def run_bench(preset: BenchPreset, base: Sequence[str] = (),
                         on_reused)
     deep = None
     if PPO_ENTRY in preset.allocators:
-        from roledrake.experiments.ppo import bench_entry
-        deep = executor.submit(bench_entry, preset, tuple(base))
+        deep = executor.submit(ppo_entry, preset, tuple(base))
     board = entries(preset)
     board.setdefault(fixed_name(oracle.best_fixed),
                      fixed_entry(oracle.best_fixed))

@@ -160,7 +160,8 @@ def _bench(preset: BenchPreset, overrides: Sequence[str], workers: int,
                       unit="installation") as bar:
             result = run_bench(preset, overrides, store.executor(executor),
                                on_done=bar.update, on_reused=lambda path:
-                               print(f"oracle: its search read from {path}"))
+                               print(f"oracle: its search read from {path}"),
+                               ppo_entry=ppo.bench_entry)
     wall = time.perf_counter() - started
     board = leaderboard(result.runs, result.best_fixed)
     label = oracle_label(result.oracle_schedule)

@@ -8,7 +8,7 @@ values out of range, each error naming the field, before anything is built.
 import copy
 import re
 from pathlib import Path
-from typing import Optional, Sequence, Union
+from typing import List, Optional, Sequence, Tuple, Union
 
 import yaml
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
@@ -23,28 +23,30 @@ _UNTAGGED_MAPPING = yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG
 _FIELD_PATH = re.compile(r"[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*")
 
 
-def _override_yaml(key: str, value: str, scenario: Scenario) -> str:
+def _override_yaml(key: str, value: str) -> str:
     """Turns ``a.b=value`` into a YAML document that sets only that key."""
     if not _FIELD_PATH.fullmatch(key):
         raise ConfigError(f"override {key[:60]!r}: expected a field name "
                           f"like learning.discount")
     parts = key.split(".")
-    lines = []
-    for depth, part in enumerate(parts):
-        tag = ""
-        if depth == 0 and part == "task" and len(parts) > 1:
-            tag = f" !{type(scenario.task).__name__}"
-        sep = f":{tag}" if depth < len(parts) - 1 else ":"
-        lines.append("  " * depth + part + sep)
+    lines = ["  " * depth + part + ":" for depth, part in enumerate(parts)]
     lines[-1] += " " + value
     return "\n".join(lines) + "\n"
+
+
+def _load_typed(data: str, defaults: Scenario) -> Scenario:
+    """Drake's typed load of ``data`` over ``defaults``, an untagged
+    ``task:`` mapping read as the task of ``defaults``."""
+    return yaml_load_typed(schema=Scenario, data=_task_tagged(data, defaults),
+                           defaults=defaults)
 
 
 def _task_tagged(data: str, defaults: Scenario) -> str:
     """``data`` with an untagged ``task:`` mapping tagged as the task of
     ``defaults``: the typed loader reads an untagged one as the first task
     type (the arm) whatever the defaults, so ``--task one_dof`` with a file
-    setting ``task.settle_time`` would silently become an arm scenario."""
+    or ``--set`` setting ``task.settle_time`` would silently become an arm
+    scenario."""
     root = yaml.compose(data, Loader=TagTolerantLoader)
     if not isinstance(root, yaml.MappingNode):
         return data
@@ -66,9 +68,7 @@ def _load(data: str, defaults: Scenario, origin: str,
                 f"write '{{}}' to mean them")
         return copy.deepcopy(defaults)  # empty text changes nothing
     try:
-        return yaml_load_typed(schema=Scenario,
-                               data=_task_tagged(data, defaults),
-                               defaults=defaults)
+        return _load_typed(data, defaults)
     except Exception as error:  # yaml_load_typed raises several types.
         located = _locate_error(data, defaults)
         raise ConfigError(f"{origin}: {located or _one_line(error)}"
@@ -95,6 +95,17 @@ def _leaves(data, prefix=""):
         yield prefix[:-1], data
 
 
+def override_items(document: dict) -> List[Tuple[str, str]]:
+    """Each leaf of a scenario document (YAML read as plain data) as its
+    dotted field and its value as YAML text, in the document's order:
+    what ``--set field=text`` would set."""
+    items = []
+    for field, value in _leaves(document):
+        text = yaml.safe_dump(value, default_flow_style=True).strip()
+        items.append((field, text.removesuffix("...").strip()))
+    return items
+
+
 def _locate_error(data: str, defaults: Scenario) -> Optional[str]:
     """``"field: message"`` for the first value the typed loader refuses,
     found by loading each leaf of ``data`` alone; None if none fails."""
@@ -108,12 +119,9 @@ def _locate_error(data: str, defaults: Scenario) -> Optional[str]:
     tags = {cls.__name__: cls for cls in TASKS.values()}
     if isinstance(task, dict) and task.get("__tag__") in tags:
         defaults = Scenario(task=tags[task["__tag__"]]())
-    for field, value in _leaves(document):
-        text = yaml.safe_dump(value, default_flow_style=True).strip()
-        text = text.removesuffix("...").strip()
+    for field, text in override_items(document):
         try:
-            yaml_load_typed(schema=Scenario, defaults=defaults,
-                            data=_override_yaml(field, text, defaults))
+            _load_typed(_override_yaml(field, text), defaults)
         except Exception as error:  # the same loader errors as above
             return f"{field}: {_one_line(error)}"
     return None
@@ -151,7 +159,7 @@ def load_scenario(path: Optional[Union[str, Path]] = None,
         if "\n" in value or "\r" in value:
             raise ConfigError(f"override {key.strip()[:60]}: the value must "
                               f"be one line")
-        scenario = _load(_override_yaml(key.strip(), value.strip(), scenario),
+        scenario = _load(_override_yaml(key.strip(), value.strip()),
                          scenario, "--set")
     validate(scenario)
     return scenario

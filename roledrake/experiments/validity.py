@@ -134,30 +134,28 @@ def time_step_table(task: str, readings: Sequence[str], fixed_episodes: int,
     policies.append((f"learning ({learning_episodes} ep.)", [],
                      learning_episodes))
     with worker_pool(workers) as pool:
-        futures = {}
-        for name, overrides, episodes in policies:
-            seeds = ((learning_seeds or (seed,)) if not overrides
-                     else (seed,))
-            for h in TIME_STEPS:
-                for index, run_seed in enumerate(seeds):
-                    # Only the learning run has features to log (a fixed
-                    # role builds none).
-                    futures[name, h, index] = pool.submit(
-                        _time_step_run, task, readings,
+        # Per policy and time step, the runs of its seeds; only the first
+        # learning run logs its features, and only when they are kept.
+        runs = {(name, h): [
+            pool.submit(_time_step_run, task, readings,
                         [*extra, *overrides, f"time_step={h}"], episodes,
-                        run_seed, not overrides)
-        done = {unit: future.result() for unit, future in futures.items()}
+                        run_seed, keep is not None and not overrides
+                        and index == 0)
+            for index, run_seed in enumerate(
+                (learning_seeds or (seed,)) if not overrides else (seed,))]
+            for name, overrides, episodes in policies for h in TIME_STEPS}
+        done = {unit: [future.result() for future in futures]
+                for unit, futures in runs.items()}
     rows = []
     for name, overrides, _ in policies:
         thf, tjerk = {}, {}
         for h in TIME_STEPS:
-            figures = [figures for (policy, step, _), (figures, _) in
-                       done.items() if policy == name and step == h]
+            figures = [figures for figures, _ in done[name, h]]
             thf[h], tjerk[h] = (
                 float(np.mean([f[key] for f in figures]))
                 for key in ("thf_integral", "tjerk_integral"))
             if keep is not None and not overrides:
-                keep[h] = done[name, h, 0][1]
+                keep[h] = done[name, h][0][1]
         rows.append(TimeStepRow(name, thf, tjerk))
     return rows
 

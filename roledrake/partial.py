@@ -37,8 +37,8 @@ from roledrake.output.io import (MANIFEST, MANIFEST_FORMAT, ResultFileError,
                                  atomic_write_bytes, atomic_write_text,
                                  check_listed, file_digest, read_manifest,
                                  signals_deferred)
-from roledrake.sweep import pool_size
 from roledrake.output.provenance import code_fingerprint
+from roledrake.sweep import pool_size
 
 # The partial folder inside a bench's or a reproduction's output folder.
 PARTIAL = "partial"

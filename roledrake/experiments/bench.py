@@ -2,8 +2,8 @@
 
 Every allocator meets a population of simulated operators
 (:mod:`roledrake.experiments.population`): operators drawn by seed from
-the literature ranges, in every named variant (the strata), each of its own draw.
-Allocators that learn train on the *training* operators and seeds, one
+the literature ranges, in every named variant (the strata), each of its
+own draw. Allocators that learn train on the *training* operators and seeds, one
 learned state carried from run to run through all of them, and are scored
 frozen (``learning.frozen: true``) on *held-out* operators and seeds; the
 others are scored on the held-out ones directly. The references are

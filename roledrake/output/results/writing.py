@@ -185,12 +185,12 @@ def write_run_set(out: Path, scenario: Scenario,
                   visualizer=None):
     """The run folder ``roledrake run`` writes, as one set
     (:class:`roledrake.output.io.ResultSet`: an error or a second Ctrl-C
-    while the files are written leaves the folder's previous set as it was): the
-    files of :func:`write_results`, the learning curve (with the mean
-    figures ``reference`` of a reference, e.g. the best fixed role's,
-    drawn and labelled ``reference_label``, unless ``partial``), the last
-    episode's plot and, given ``meshcat``, its
-    animation as recording.html (with ``visualizer``'s overlay samples).
+    while the files are written leaves the folder's previous set as it
+    was): the files of :func:`write_results`, the learning curve (with
+    the mean figures ``reference`` of a reference, e.g. the best fixed
+    role's, drawn and labelled ``reference_label``), the last episode's
+    plot and, given ``meshcat``, its animation as recording.html (with
+    ``visualizer``'s overlay samples).
 
     Returns:
         (files written, by name, as paths in ``out``; the files of an
@@ -205,8 +205,6 @@ def write_run_set(out: Path, scenario: Scenario,
     with result_set as staging:
         made = write_results(staging, scenario, results, q_table,
                              provenance, partial, series)
-        if partial:
-            reference, reference_label = None, ""
         made["learning_curve"] = plot_learning_curve(
             results, staging / "learning_curve.png", reference,
             reference_label)
